@@ -1,0 +1,179 @@
+//! Commands: `check`, `plan`, `run`, `scene`. Each reads its inputs, calls the library and
+//! reports; nothing here knows how a step works inside.
+
+mod scene_listing;
+
+use crate::lang::{self, Output};
+use crate::scene::UpAxis;
+use clap::{Parser, Subcommand, ValueEnum};
+use std::io::{IsTerminal, Write};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(name = "choreo", version, about = "Script human motion in 3D scenes", long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum Up {
+    Y,
+    Z,
+}
+
+impl From<Up> for UpAxis {
+    fn from(u: Up) -> Self {
+        match u {
+            Up::Y => UpAxis::Y,
+            Up::Z => UpAxis::Z,
+        }
+    }
+}
+
+#[derive(Clone, Copy, ValueEnum, PartialEq)]
+enum Format {
+    Human,
+    Json,
+}
+
+#[derive(clap::Args)]
+struct Common {
+    /// The choreography script (.choreo).
+    script: PathBuf,
+    /// Scene OBJ file; overrides the script's `scene`. Default: the embedded small house.
+    #[arg(long)]
+    scene: Option<PathBuf>,
+    /// Up axis of the scene file; overrides the script and the scene's .ron sidecar.
+    #[arg(long, value_enum)]
+    up: Option<Up>,
+    /// How to print diagnostics: for people, or as JSON for editors.
+    #[arg(long, value_enum, default_value = "human")]
+    format: Format,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Check a script against its scene; print only diagnostics (exit 1 on errors).
+    Check(Common),
+    /// Compile a script to its action plan and print it as RON.
+    Plan {
+        #[command(flatten)]
+        common: Common,
+        /// Write the plan here instead of standard output.
+        #[arg(short, long)]
+        output: Option<PathBuf>,
+    },
+    /// Run a script end to end and write the motion (.usda, .bvh, .npz, .html).
+    Run {
+        #[command(flatten)]
+        common: Common,
+        /// Output file; its extension picks the format. Default: <script>.usda.
+        #[arg(short, long)]
+        output: Option<PathBuf>,
+        /// Random seed; overrides the script's `seed`.
+        #[arg(long)]
+        seed: Option<u64>,
+    },
+    /// List a scene's objects, categories, sizes and the surfaces actions can use.
+    Scene {
+        /// Scene OBJ file. Default: the embedded small house.
+        scene: Option<PathBuf>,
+        #[arg(long, value_enum)]
+        up: Option<Up>,
+        /// Also draw the walkable floor as a text map.
+        #[arg(long)]
+        map: bool,
+    },
+}
+
+pub fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match cli.command {
+        Command::Check(c) => {
+            let out = compile(&c);
+            report(&out, c.format);
+            exit(&out)
+        }
+        Command::Plan { common, output } => {
+            let out = compile(&common);
+            report(&out, common.format);
+            let Some(plan) = &out.plan else { return exit(&out) };
+            let text = plan.to_ron();
+            match output {
+                Some(path) => {
+                    if let Err(e) = write_atomically(&path, text.as_bytes()) {
+                        eprintln!("error: cannot write `{}`: {e}", path.display());
+                        return ExitCode::from(1);
+                    }
+                }
+                None => println!("{text}"),
+            }
+            ExitCode::SUCCESS
+        }
+        Command::Run { common, output, seed } => {
+            let out = compile(&common);
+            report(&out, common.format);
+            let Some(plan) = &out.plan else { return exit(&out) };
+            let output = output.unwrap_or_else(|| common.script.with_extension("usda"));
+            let seed = seed.unwrap_or(plan.seed);
+            eprintln!("compiled: {} (seed {seed})", plan.summary());
+            eprintln!(
+                "error: motion synthesis is not built yet (WalkNet, TransNet and the exporters are still to come), \
+                 so nothing was written to `{}`; `choreo plan {}` prints the action plan the engine will execute",
+                output.display(),
+                common.script.display()
+            );
+            ExitCode::from(2)
+        }
+        Command::Scene { scene, up, map } => scene_listing::run(scene.as_deref(), up.map(Into::into), map),
+    }
+}
+
+fn compile(c: &Common) -> Output {
+    let opts = lang::Options { scene: c.scene.clone(), up: c.up.map(Into::into), ..Default::default() };
+    lang::compile_path(&c.script, &opts)
+}
+
+fn report(out: &Output, format: Format) {
+    match format {
+        Format::Json => {
+            let v: Vec<_> = out.diagnostics.iter().map(|d| d.to_json(&out.sources)).collect();
+            println!("{}", serde_json::to_string_pretty(&serde_json::json!({ "diagnostics": v })).unwrap_or_default());
+        }
+        Format::Human => {
+            let color = std::io::stderr().is_terminal();
+            let mut err = std::io::stderr().lock();
+            for d in &out.diagnostics {
+                let _ = write!(err, "{}", d.render(&out.sources, color));
+            }
+            let errors = out.diagnostics.iter().filter(|d| d.is_error()).count();
+            if errors > 0 {
+                let _ = writeln!(err, "error: {errors} error{} found", if errors == 1 { "" } else { "s" });
+            }
+        }
+    }
+}
+
+fn exit(out: &Output) -> ExitCode {
+    if out.has_errors() { ExitCode::from(1) } else { ExitCode::SUCCESS }
+}
+
+/// Write to a temporary file next to the target and rename it into place, so that a failed
+/// or interrupted run never leaves a half-written output.
+pub fn write_atomically(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| "out".into());
+    let tmp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
+    let result = (|| {
+        let mut f = std::fs::File::create(&tmp)?;
+        f.write_all(bytes)?;
+        f.sync_all()?;
+        std::fs::rename(&tmp, path)
+    })();
+    if result.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    result
+}

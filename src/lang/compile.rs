@@ -1,0 +1,906 @@
+//! AST + scene + stdlib → [`Plan`]. Statements run in order against a small state (where the
+//! body is, which way it faces, what it walked to); every problem becomes a diagnostic at the
+//! statement's span and compilation continues, so one run reports all of them.
+
+use super::actions::{self, Binding};
+use super::ast::*;
+use super::checks;
+use super::diagnostic::{codes, did_you_mean, Diagnostic};
+use super::eval::{self, Ctx, Env, EvalError, Frame, SeatCache};
+use super::names::{Aliases, Resolution};
+use super::parse::parse;
+use super::source::{Source, SourceId, Sources, Span};
+use super::stdlib;
+use super::value::{quantity_value, Dim, Value};
+use crate::body::dimensions::{Dimensions, MAKEHUMAN};
+use crate::body::joints::{joint_index, JOINT_NAMES};
+use crate::nav::{self, Destination, Grid, NavConfig, NavError};
+use crate::plan::{self, p3, Plan};
+use crate::scene::{self, surfaces, Scene, UpAxis};
+use glam::Vec3;
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+/// How close to an object a walk ends (horizontal distance to its footprint).
+pub const REACH: f32 = 0.6;
+/// Default hold when neither the call nor the action says.
+pub const DEFAULT_HOLD: f32 = 2.0;
+/// An action's standing point this far from the body or more gets its own approach walk.
+const APPROACH_MIN: f32 = 0.3;
+
+#[derive(Clone, Debug, Default)]
+pub struct Options {
+    /// `--scene`: overrides the script's `scene`.
+    pub scene: Option<PathBuf>,
+    /// `--up`: overrides the script and the sidecar.
+    pub up: Option<UpAxis>,
+    pub nav: NavConfig,
+}
+
+pub struct Output {
+    pub sources: Sources,
+    pub diagnostics: Vec<Diagnostic>,
+    pub plan: Option<Plan>,
+    pub scene: Option<Scene>,
+}
+
+impl Output {
+    pub fn has_errors(&self) -> bool {
+        self.diagnostics.iter().any(|d| d.is_error())
+    }
+}
+
+/// Compile a script file.
+pub fn compile_path(path: &Path, opts: &Options) -> Output {
+    match std::fs::read_to_string(path) {
+        Ok(text) => compile_source(&path.display().to_string(), text, Some(path.to_path_buf()), opts),
+        Err(e) => Output {
+            sources: Sources::default(),
+            diagnostics: vec![Diagnostic::error(codes::FILE, format!("cannot read `{}`: {e}", path.display()))],
+            plan: None,
+            scene: None,
+        },
+    }
+}
+
+/// Compile script text; `path` (if any) anchors relative `scene` and `use` paths.
+pub fn compile_source(name: &str, text: String, path: Option<PathBuf>, opts: &Options) -> Output {
+    let mut c = Compiler { sources: Sources::default(), diags: Vec::new(), actions: Vec::new(), aliases: Aliases::default() };
+    let main = c.sources.add(Source { name: name.to_string(), path: path.clone(), text: text.clone() });
+    for (n, t) in stdlib::FILES {
+        let id = c.sources.add(Source { name: n.to_string(), path: None, text: t.to_string() });
+        c.load_definitions(id, t, &mut Vec::new());
+    }
+    let file = match parse(main, &text) {
+        Ok(f) => f,
+        Err(d) => {
+            c.diags.push(d);
+            return c.finish(None, None);
+        }
+    };
+    let mut statements = Vec::new();
+    let mut scene_stmt: Option<(Spanned<String>, Option<Spanned<Axis>>, Span)> = None;
+    let mut seed = 0u64;
+    let mut visiting = path.iter().filter_map(|p| p.canonicalize().ok()).collect::<Vec<_>>();
+    let mut script_actions = Vec::new();
+    for item in file.items {
+        match item {
+            Item::Action(a) => script_actions.push(a),
+            Item::Statement(s) => match &s.kind {
+                StatementKind::Alias { name, members } => c.aliases.add(name, members),
+                StatementKind::Use { path: p } => c.use_file(main, p, &mut visiting),
+                StatementKind::Seed { value } => seed = value.value,
+                StatementKind::Scene { path: p, up } => {
+                    if let Some((_, _, first)) = &scene_stmt {
+                        c.diags.push(Diagnostic::error(codes::SCENE, "a script names one scene").at(s.span, "second `scene`").also(*first, "first here"));
+                    } else {
+                        scene_stmt = Some((p.clone(), up.clone(), s.span));
+                    }
+                }
+                _ => statements.push(s),
+            },
+        }
+    }
+    for a in script_actions {
+        c.register_action(a);
+    }
+
+    // The scene: command line, then script, then the embedded house.
+    let script_up = match scene_stmt.as_ref().and_then(|s| s.1.as_ref()) {
+        Some(Spanned { value: Axis::X, span }) => {
+            c.diags.push(Diagnostic::error(codes::SCENE, "scenes are Y-up or Z-up").at(*span, "not supported").help("write `up y` or `up z`"));
+            None
+        }
+        Some(Spanned { value: Axis::Y, .. }) => Some(UpAxis::Y),
+        Some(Spanned { value: Axis::Z, .. }) => Some(UpAxis::Z),
+        None => None,
+    };
+    let up = opts.up.or(script_up);
+    let loaded = match (&opts.scene, &scene_stmt) {
+        (Some(p), _) => scene::load::load_path(p, up).map_err(|e| Diagnostic::error(codes::SCENE, e.to_string())),
+        (None, Some((p, _, span))) => {
+            let base = path.as_ref().and_then(|p| p.parent()).map(Path::to_path_buf).unwrap_or_default();
+            scene::load::load_path(&base.join(&p.value), up).map_err(|e| Diagnostic::error(codes::SCENE, e.to_string()).at(*span, "this scene"))
+        }
+        (None, None) => scene::embedded::small_house(up).map_err(|e| Diagnostic::error(codes::SCENE, e.to_string())),
+    };
+    let scene = match loaded {
+        Ok(s) => s,
+        Err(d) => {
+            c.diags.push(d.help("scenes are OBJ files in metres with one `o` or `g` per object; `up z` for Z-up files"));
+            return c.finish(None, None);
+        }
+    };
+    for w in &scene.warnings {
+        let mut d = Diagnostic::warning(codes::UP_AXIS, w.clone()).help("set the axis with `scene \"…\" up z`, `--up z`, or `up: Some(Z)` in the scene's .ron sidecar");
+        if let Some((_, _, span)) = &scene_stmt {
+            d = d.at(*span, "this scene");
+        }
+        c.diags.push(d);
+    }
+    let grid = Grid::build(&scene, opts.nav);
+    let seats = SeatCache::default();
+    let plan = {
+        let mut run = Run::new(&mut c, &scene, &grid, &seats, main, seed);
+        for s in &statements {
+            run.statement(s);
+        }
+        run.finish()
+    };
+    c.finish(plan, Some(scene))
+}
+
+struct Compiler {
+    sources: Sources,
+    diags: Vec<Diagnostic>,
+    actions: Vec<ActionDef>,
+    aliases: Aliases,
+}
+
+impl Compiler {
+    fn finish(self, plan: Option<Plan>, scene: Option<Scene>) -> Output {
+        let errors = self.diags.iter().any(|d| d.is_error());
+        Output { sources: self.sources, diagnostics: self.diags, plan: if errors { None } else { plan }, scene }
+    }
+
+    /// A library file (stdlib or `use`d): only definitions and further `use`s.
+    fn load_definitions(&mut self, id: SourceId, text: &str, visiting: &mut Vec<PathBuf>) {
+        let file = match parse(id, text) {
+            Ok(f) => f,
+            Err(d) => {
+                self.diags.push(d);
+                return;
+            }
+        };
+        for item in file.items {
+            match item {
+                Item::Action(a) => self.register_action(a),
+                Item::Statement(s) => match &s.kind {
+                    StatementKind::Alias { name, members } => self.aliases.add(name, members),
+                    StatementKind::Use { path } => self.use_file(id, path, visiting),
+                    _ => self.diags.push(
+                        Diagnostic::error(codes::BAD_ACTION, "a used file holds definitions only")
+                            .at(s.span, "not an `action`, `alias` or `use`")
+                            .help("move motion statements into the script that uses this file"),
+                    ),
+                },
+            }
+        }
+    }
+
+    fn use_file(&mut self, from: SourceId, p: &Spanned<String>, visiting: &mut Vec<PathBuf>) {
+        let base = self.sources.get(from).path.as_ref().and_then(|f| f.parent()).map(Path::to_path_buf).unwrap_or_default();
+        let full = base.join(&p.value);
+        let text = match std::fs::read_to_string(&full) {
+            Ok(t) => t,
+            Err(e) => {
+                self.diags.push(Diagnostic::error(codes::FILE, format!("cannot read `{}`: {e}", full.display())).at(p.span, "used here"));
+                return;
+            }
+        };
+        let canon = full.canonicalize().unwrap_or(full.clone());
+        if visiting.contains(&canon) {
+            self.diags.push(Diagnostic::error(codes::FILE, format!("`{}` uses itself", p.value)).at(p.span, "a cycle of `use`"));
+            return;
+        }
+        visiting.push(canon);
+        let id = self.sources.add(Source { name: full.display().to_string(), path: Some(full), text: text.clone() });
+        self.load_definitions(id, &text, visiting);
+        visiting.pop();
+    }
+
+    /// Static checks of a definition: parameter types and keypoint joint names.
+    fn register_action(&mut self, a: ActionDef) {
+        let mut ok = true;
+        if !matches!(a.pattern.first(), Some(PatternItem::Word(_))) {
+            self.diags.push(Diagnostic::error(codes::BAD_ACTION, "an action pattern starts with a word").at(a.head_span, "here"));
+            ok = false;
+        }
+        fn params(items: &[PatternItem], out: &mut Vec<(Spanned<String>, Spanned<String>)>) {
+            for it in items {
+                match it {
+                    PatternItem::Param { name, ty, .. } => out.push((name.clone(), ty.clone())),
+                    PatternItem::Group(g) => params(g, out),
+                    PatternItem::Word(_) => {}
+                }
+            }
+        }
+        let mut ps = Vec::new();
+        params(&a.pattern, &mut ps);
+        for (_, ty) in &ps {
+            if !actions::PARAM_TYPES.contains(&ty.value.as_str()) {
+                self.diags.push(
+                    Diagnostic::error(codes::BAD_ACTION, format!("unknown parameter type `{}`", ty.value))
+                        .at(ty.span, "not a type")
+                        .help(format!("types: {}", actions::PARAM_TYPES.join(", "))),
+                );
+                ok = false;
+            }
+        }
+        fn joints(body: &[BodyStmt], out: &mut Vec<Spanned<String>>) {
+            for s in body {
+                match &s.kind {
+                    BodyKind::Keypoint(k) => out.push(k.joint.clone()),
+                    BodyKind::If { then, otherwise, .. } => {
+                        joints(then, out);
+                        joints(otherwise, out);
+                    }
+                    _ => {}
+                }
+            }
+        }
+        let mut js = Vec::new();
+        joints(&a.body, &mut js);
+        for j in js {
+            if joint_index(&j.value).is_none() {
+                self.diags.push(unknown_joint(&j));
+                ok = false;
+            }
+        }
+        if ok {
+            self.actions.push(a);
+        }
+    }
+}
+
+pub fn unknown_joint(j: &Spanned<String>) -> Diagnostic {
+    let help = match did_you_mean(&j.value, JOINT_NAMES) {
+        Some(s) => format!("did you mean `{s}`? joints: {}", JOINT_NAMES.join(", ")),
+        None => format!("joints are the SMPL-24 names: {}", JOINT_NAMES.join(", ")),
+    };
+    Diagnostic::error(codes::UNKNOWN_JOINT, format!("unknown joint `{}`", j.value)).at(j.span, "not a joint").help(help)
+}
+
+/// The body as the script runs.
+struct State {
+    pos: Vec3,
+    facing: Vec3,
+    current: Option<usize>,
+}
+
+struct Run<'c, 's> {
+    c: &'c mut Compiler,
+    scene: &'s Scene,
+    grid: &'s Grid,
+    seats: &'s SeatCache,
+    main: SourceId,
+    seed: u64,
+    state: Option<State>,
+    start: Option<plan::Start>,
+    start_facing_given: bool,
+    steps: Vec<plan::Step>,
+    body: Dimensions,
+}
+
+/// Where an action or pose will be done: the object and the point the body arrives at.
+struct Approach {
+    object: Option<usize>,
+    at: Vec3,
+}
+
+impl<'c, 's> Run<'c, 's> {
+    fn new(c: &'c mut Compiler, scene: &'s Scene, grid: &'s Grid, seats: &'s SeatCache, main: SourceId, seed: u64) -> Self {
+        Run { c, scene, grid, seats, main, seed, state: None, start: None, start_facing_given: false, steps: Vec::new(), body: MAKEHUMAN }
+    }
+
+    fn line(&self, span: Span) -> usize {
+        self.c.sources.line_col(self.main, span.start).0
+    }
+
+    fn error(&mut self, d: Diagnostic) {
+        self.c.diags.push(d);
+    }
+
+    fn from_eval(&self, e: EvalError) -> Diagnostic {
+        let mut d = Diagnostic::error(e.code, e.message).at(e.span, e.label);
+        d.help = e.help;
+        d
+    }
+
+    /// An error raised inside an action body: the user's call is the primary place, the line
+    /// of the definition a secondary one.
+    fn from_action_eval(&self, e: EvalError, call: Span, action: &str) -> Diagnostic {
+        if e.span.source == call.source && e.span.start >= call.start && e.span.end <= call.end {
+            return self.from_eval(e);
+        }
+        let mut d = Diagnostic::error(e.code, e.message).at(call, format!("in this `{action}`")).also(e.span, format!("{}, in `action {action}`", e.label));
+        d.help = e.help;
+        d
+    }
+
+    fn ctx(&self) -> Ctx<'_> {
+        Ctx { scene: self.scene, aliases: &self.c.aliases, body: &MAKEHUMAN, current: self.state.as_ref().and_then(|s| s.current), seats: self.seats }
+    }
+
+    /// The body's state, placing it at the default start on first use.
+    fn state(&mut self) -> &mut State {
+        if self.state.is_none() {
+            let pos = self.default_start();
+            self.state = Some(State { pos, facing: Vec3::Z, current: None });
+            self.start = Some(plan::Start { position: p3(pos), facing: p3(Vec3::Z) });
+        }
+        self.state.as_mut().unwrap()
+    }
+
+    fn default_start(&self) -> Vec3 {
+        if let Some((a, b)) = self.scene.default_start {
+            let p = self.scene.floor_point(a, b);
+            if let Some(c) = nav::search::nearest_free(self.grid, p, 1.0) {
+                return self.grid.center(c);
+            }
+        }
+        // The walkable cell with the most room around it.
+        let best = self.grid.free_cells().max_by(|a, b| {
+            let ia = self.grid.index(*a).unwrap();
+            let ib = self.grid.index(*b).unwrap();
+            self.grid.clearance[ia].total_cmp(&self.grid.clearance[ib])
+        });
+        best.map(|c| self.grid.center(c)).unwrap_or(self.scene.bounds.center().with_y(self.scene.floor_height))
+    }
+
+    fn finish(mut self) -> Option<Plan> {
+        self.state();
+        let mut start = self.start.clone().unwrap();
+        if !self.start_facing_given {
+            if let Some(plan::Step::Walk(w)) = self.steps.iter().find(|s| matches!(s, plan::Step::Walk(_))) {
+                if let Some(g) = w.goals.first() {
+                    start.facing = g.tangent;
+                }
+            }
+        }
+        Some(Plan {
+            version: plan::PLAN_VERSION,
+            scene: plan::SceneRef { name: self.scene.name.clone(), up: self.scene.up.axis.to_string(), floor_height: plan::round(self.scene.floor_height) },
+            seed: self.seed,
+            fps: 30,
+            start,
+            steps: std::mem::take(&mut self.steps),
+        })
+    }
+
+    fn statement(&mut self, s: &Statement) {
+        let r = match &s.kind {
+            StatementKind::Start { at, facing } => self.start_at(at, facing.as_ref(), s.span),
+            StatementKind::WalkTo { target, via } => self.walk_to(target, via, s.span),
+            StatementKind::Wait { duration } => self.wait(duration, s.span),
+            StatementKind::Pose { at, keypoints, facing, hold } => self.pose(at, keypoints, facing.as_ref(), hold.as_ref(), s.span),
+            StatementKind::Call { args, hold } => self.call(args, hold.as_ref(), s.span),
+            _ => Ok(()),
+        };
+        if let Err(d) = r {
+            self.error(d);
+        }
+    }
+
+    // ---- start, wait -------------------------------------------------------------------------
+
+    fn start_at(&mut self, at: &Target, facing: Option<&Target>, span: Span) -> Result<(), Diagnostic> {
+        if !self.steps.is_empty() || self.state.is_some() {
+            return Err(Diagnostic::error(codes::BAD_VALUE, "`start` comes before any motion").at(span, "too late").help("move `start at …` to the top of the script"));
+        }
+        let (pos, object) = match at {
+            Target::Point(e) => (self.floor_point(e)?, None),
+            Target::Name(n) => {
+                let ctx = self.ctx();
+                let o = eval::resolve_object(&ctx, &n.value, n.span, self.scene.bounds.center()).map_err(|e| self.from_eval(e))?;
+                let c = self.scene.objects[o].aabb.center();
+                (surfaces::nearest_footprint_point(self.scene, o, c.with_y(self.scene.floor_height) + Vec3::new(0.0, 0.0, 0.0)), Some(o))
+            }
+        };
+        let cell = nav::search::nearest_free(self.grid, pos, if object.is_some() { 1.5 } else { 0.3 }).ok_or_else(|| {
+            Diagnostic::error(codes::UNREACHABLE, format!("the start {} is not walkable floor", self.scene.describe_floor_point(pos)))
+                .at(at.span(), "inside furniture, too close to it, or off the floor")
+                .help(format!("start at least {:.2} m from furniture and walls, on the floor", self.grid.config.body_radius))
+        })?;
+        let pos = if object.is_some() { self.grid.center(cell) } else { pos };
+        let mut dir = match facing {
+            Some(f) => Some(self.direction(f, pos)?),
+            None => object.map(|o| (pos - surfaces::nearest_footprint_point(self.scene, o, pos)).with_y(0.0).normalize_or(Vec3::Z)),
+        };
+        self.start_facing_given = dir.is_some();
+        let f = dir.get_or_insert(Vec3::Z).normalize_or(Vec3::Z);
+        self.state = Some(State { pos, facing: f, current: None });
+        self.start = Some(plan::Start { position: p3(pos), facing: p3(f) });
+        Ok(())
+    }
+
+    fn wait(&mut self, q: &Quantity, span: Span) -> Result<(), Diagnostic> {
+        let t = self.duration(q)?;
+        let line = self.line(span);
+        self.state();
+        self.steps.push(plan::Step::Wait(plan::Wait { line, duration: plan::round(t) }));
+        Ok(())
+    }
+
+    fn duration(&self, q: &Quantity) -> Result<f32, Diagnostic> {
+        let (v, d) = quantity_value(q).map_err(|u| self.from_eval(eval::bad_unit_name(q.span, &u)))?;
+        if d != Dim::Time {
+            return Err(bad_unit(q, Dim::Time, d));
+        }
+        if !(v.is_finite() && v >= 0.0) || v > 3600.0 {
+            return Err(Diagnostic::error(codes::BAD_VALUE, "a duration is between 0 s and one hour").at(q.span, "out of range"));
+        }
+        Ok(v as f32)
+    }
+
+    // ---- points and directions -----------------------------------------------------------------
+
+    /// A 2-vector literal → world floor point.
+    fn floor_point(&self, e: &Expr) -> Result<Vec3, Diagnostic> {
+        let ExprKind::Vector(parts) = &e.kind else { unreachable!("grammar: targets are points or names") };
+        if parts.len() != 2 {
+            return Err(Diagnostic::error(codes::TYPE_MISMATCH, "a floor point has two coordinates").at(e.span, "here")
+                .help("write `(x, y)` in the scene file's horizontal coordinates, metres"));
+        }
+        let ctx = self.ctx();
+        let env = Env::new(&ctx, Frame { here: Vec3::ZERO, forward: Vec3::Z });
+        env.point(e).map_err(|err| self.from_eval(err))
+    }
+
+    /// `facing X`: a name faces toward the object, a 2-vector is a direction in the scene's
+    /// horizontal coordinates.
+    fn direction(&self, t: &Target, from: Vec3) -> Result<Vec3, Diagnostic> {
+        match t {
+            Target::Point(e) => {
+                let ExprKind::Vector(parts) = &e.kind else { unreachable!() };
+                if parts.len() != 2 {
+                    return Err(Diagnostic::error(codes::TYPE_MISMATCH, "a facing direction has two coordinates").at(e.span, "here"));
+                }
+                let ctx = self.ctx();
+                let env = Env::new(&ctx, Frame { here: Vec3::ZERO, forward: Vec3::Z });
+                let a = env.number(&parts[0], Dim::Scalar).or_else(|_| env.number(&parts[0], Dim::Length)).map_err(|e| self.from_eval(e))?;
+                let b = env.number(&parts[1], Dim::Scalar).or_else(|_| env.number(&parts[1], Dim::Length)).map_err(|e| self.from_eval(e))?;
+                let d = self.scene.floor_direction(a as f32, b as f32);
+                if d.length() < 1e-6 || !d.is_finite() {
+                    return Err(Diagnostic::error(codes::BAD_VALUE, "a direction cannot be zero").at(e.span, "here"));
+                }
+                Ok(d.normalize())
+            }
+            Target::Name(n) => {
+                let ctx = self.ctx();
+                let o = eval::resolve_object(&ctx, &n.value, n.span, from).map_err(|e| self.from_eval(e))?;
+                let p = surfaces::nearest_footprint_point(self.scene, o, from);
+                let mut d = (p - from).with_y(0.0);
+                if d.length() < 1e-3 {
+                    d = (self.scene.objects[o].aabb.center() - from).with_y(0.0);
+                }
+                Ok(d.normalize_or(Vec3::Z))
+            }
+        }
+    }
+
+    // ---- walking -----------------------------------------------------------------------------
+
+    fn walk_to(&mut self, target: &Target, via: &[Target], span: Span) -> Result<(), Diagnostic> {
+        self.state();
+        let (dest, label) = match target {
+            Target::Point(e) => {
+                let p = self.floor_point(e)?;
+                (Destination::Point(p), self.scene.describe_floor_point(p))
+            }
+            Target::Name(n) => {
+                let objects = self.object_candidates(n)?;
+                let label = if objects.len() == 1 { format!("`{}`", self.scene.objects[objects[0]].instance) } else { format!("any `{}`", n.value) };
+                (Destination::NearObjects { objects, reach: REACH }, label)
+            }
+        };
+        let mut via_points = Vec::new();
+        for v in via {
+            via_points.push(match v {
+                Target::Point(e) => self.floor_point(e)?,
+                Target::Name(n) => {
+                    let here = self.state().pos;
+                    let ctx = self.ctx();
+                    let o = eval::resolve_object(&ctx, &n.value, n.span, here).map_err(|e| self.from_eval(e))?;
+                    let p = surfaces::nearest_footprint_point(self.scene, o, here);
+                    nav::search::nearest_free(self.grid, p, 1.5).map(|c| self.grid.center(c)).unwrap_or(p)
+                }
+            });
+        }
+        let mut spans: Vec<Span> = via.iter().map(|v| v.span()).collect();
+        spans.push(target.span());
+        let labels: Vec<String> = via_points.iter().map(|p| self.scene.describe_floor_point(*p)).chain(std::iter::once(label)).collect();
+        let walk = self.plan_walk(&via_points, &dest, &spans, &labels, span)?;
+        let line = self.line(span);
+        self.push_walk(walk, line);
+        Ok(())
+    }
+
+    /// The instances a name stands for (one for an instance name).
+    fn object_candidates(&self, n: &Spanned<String>) -> Result<Vec<usize>, Diagnostic> {
+        match self.c.aliases.resolve(self.scene, &n.value) {
+            Resolution::Instance(i) => Ok(vec![i]),
+            Resolution::Category(v) => Ok(v),
+            Resolution::Ambiguous(v) => Err(self.from_eval(eval::ambiguous_error(self.scene, &n.value, n.span, &v))),
+            Resolution::Unknown => Err(self.from_eval(eval::unknown_object_error(self.scene, &self.c.aliases, &n.value, n.span))),
+        }
+    }
+
+    fn plan_walk(&mut self, via: &[Vec3], dest: &Destination, spans: &[Span], labels: &[String], stmt: Span) -> Result<nav::Walk, Diagnostic> {
+        let from = self.state().pos;
+        let scene = self.scene;
+        let facing = |end: Vec3, reached: Option<usize>| {
+            reached.map(|o| (surfaces::nearest_footprint_point(scene, o, end) - end).with_y(0.0).normalize_or(Vec3::Z))
+        };
+        nav::plan_walk(self.grid, self.scene, from, via, dest, facing).map_err(|(leg, e)| {
+            let span = spans.get(leg).copied().unwrap_or(stmt);
+            let to = labels.get(leg).cloned().unwrap_or_default();
+            let start = if leg == 0 { self.scene.describe_floor_point(from) } else { labels[leg - 1].clone() };
+            self.nav_error(e, span, &start, &to)
+        })
+    }
+
+    fn nav_error(&self, e: NavError, span: Span, from: &str, to: &str) -> Diagnostic {
+        let r = self.grid.config.body_radius;
+        match e {
+            NavError::StartBlocked { at } => Diagnostic::error(codes::UNREACHABLE, format!("no walkable floor around the body at {}", self.scene.describe_floor_point(at)))
+                .at(span, "cannot walk from there")
+                .help("`start at` a free floor point, or walk out of the furniture first"),
+            NavError::DestinationBlocked { at, blocker } => {
+                let what = blocker.map(|b| format!(" (`{}` is there)", self.scene.objects[b].instance)).unwrap_or_default();
+                Diagnostic::error(codes::UNREACHABLE, format!("{to} is not walkable{what}"))
+                    .at(span, format!("no free floor within 0.5 m of {}", self.scene.describe_floor_point(at)))
+                    .help(format!("walk to a point on the floor at least {r:.2} m from furniture and walls"))
+            }
+            NavError::NoPath { .. } => Diagnostic::error(codes::UNREACHABLE, format!("no obstacle-free path from {from} to {to}"))
+                .at(span, "unreachable")
+                .help(format!("the target is closed off for a body {:.2} m wide; `choreo scene` shows the walkable floor", 2.0 * r)),
+        }
+    }
+
+    fn push_walk(&mut self, w: nav::Walk, line: usize) {
+        let facing = w.route.goals.last().map(|g| g.tangent).unwrap_or(Vec3::Z);
+        let from = w.route.points.first().copied().unwrap_or(w.end);
+        let state = self.state.as_mut().unwrap();
+        state.pos = w.end;
+        state.facing = facing;
+        state.current = w.reached;
+        if w.route.length < 0.05 {
+            return;
+        }
+        self.steps.push(plan::Step::Walk(plan::Walk {
+            line,
+            target: w.reached.map(|o| self.scene.objects[o].instance.clone()),
+            from: p3(from),
+            to: p3(w.end),
+            facing: p3(facing),
+            length: plan::round(w.route.length),
+            path: w.route.points.iter().map(|p| p3(*p)).collect(),
+            goals: w.route.goals.iter().map(|g| plan::Goal { position: p3(g.position), tangent: p3(g.tangent) }).collect(),
+        }));
+    }
+
+    /// Where an action on `objects` happens: the current object if it is one of them and the
+    /// body is at it; otherwise the nearest reachable one, arrived at by a walk.
+    fn approach(&mut self, objects: &[usize], span: Span, name: &str) -> Result<Approach, Diagnostic> {
+        let st = self.state();
+        let (pos, current) = (st.pos, st.current);
+        if let Some(c) = current.filter(|c| objects.contains(c)) {
+            if self.scene.distance_to_object(c, pos) <= REACH + APPROACH_MIN {
+                return Ok(Approach { object: Some(c), at: pos });
+            }
+        }
+        let label = if objects.len() == 1 { format!("`{}`", self.scene.objects[objects[0]].instance) } else { format!("any `{name}`") };
+        let walk = self.plan_walk(&[], &Destination::NearObjects { objects: objects.to_vec(), reach: REACH }, &[span], &[label], span)?;
+        Ok(Approach { object: walk.reached, at: walk.end })
+    }
+
+    // ---- actions -----------------------------------------------------------------------------
+
+    fn call(&mut self, args: &[CallArg], hold: Option<&Quantity>, span: Span) -> Result<(), Diagnostic> {
+        let actions = std::mem::take(&mut self.c.actions);
+        let result = self.call_with(&actions, args, hold, span);
+        self.c.actions = actions;
+        result
+    }
+
+    fn call_with(&mut self, actions: &[ActionDef], args: &[CallArg], hold: Option<&Quantity>, span: Span) -> Result<(), Diagnostic> {
+        let Some((def, m)) = actions.iter().rev().find_map(|d| actions::match_call(d, args).map(|m| (d, m))) else {
+            return Err(self.no_action(actions, args, span));
+        };
+        let name = actions::action_name(def);
+        self.state();
+        // Bind parameters; the first object parameter is where the action happens.
+        let mut vars: Vec<(String, Value)> = Vec::new();
+        let mut place: Option<Approach> = None;
+        let mut lengths: Vec<Span> = Vec::new();
+        for (pname, ty, binding) in &m.bindings {
+            let arg = match binding {
+                Binding::Given(a) | Binding::Default(a) => Some(*a),
+                Binding::Missing => None,
+            };
+            let value = match (*ty, arg) {
+                ("object", Some(CallArg::Word(w))) => {
+                    let objects = self.object_candidates(w)?;
+                    if place.is_none() {
+                        let a = self.approach(&objects, w.span, &w.value)?;
+                        let o = a.object.unwrap_or(objects[0]);
+                        place = Some(a);
+                        Value::Obj(o)
+                    } else {
+                        let ctx = self.ctx();
+                        let near = place.as_ref().map(|p| p.at).unwrap_or(Vec3::ZERO);
+                        Value::Obj(eval::resolve_object(&ctx, &w.value, w.span, near).map_err(|e| self.from_eval(e))?)
+                    }
+                }
+                ("object", None) => {
+                    let Some(cur) = self.state().current else {
+                        return Err(Diagnostic::error(codes::NO_CURRENT_OBJECT, format!("`{name}` needs an object, and none was walked to"))
+                            .at(span, format!("which object should `{}` use?", pname.value))
+                            .help(format!("name it (see `{}`) or `walk_to` an object first", actions::signature(def))));
+                    };
+                    if place.is_none() {
+                        place = Some(Approach { object: Some(cur), at: self.state().pos });
+                    }
+                    Value::Obj(cur)
+                }
+                ("length" | "duration" | "angle" | "number", Some(CallArg::Quantity(q))) => {
+                    let want = match *ty {
+                        "length" => Dim::Length,
+                        "duration" => Dim::Time,
+                        "angle" => Dim::Angle,
+                        _ => Dim::Scalar,
+                    };
+                    let (v, d) = quantity_value(q).map_err(|u| self.from_eval(eval::bad_unit_name(q.span, &u)))?;
+                    if d != want {
+                        return Err(bad_unit(q, want, d));
+                    }
+                    if !v.is_finite() {
+                        return Err(Diagnostic::error(codes::BAD_VALUE, "not a finite number").at(q.span, "here"));
+                    }
+                    if want == Dim::Length {
+                        lengths.push(q.span);
+                    }
+                    Value::Num(v, d)
+                }
+                ("hand" | "word", Some(CallArg::Word(w))) => Value::Str(w.value.clone()),
+                (_, Some(a)) => {
+                    return Err(Diagnostic::error(codes::TYPE_MISMATCH, format!("`{}` expects {ty}", pname.value)).at(a.span(), "this does not fit"));
+                }
+                (_, None) => continue,
+            };
+            vars.push((pname.value.clone(), value));
+        }
+        let st = self.state.as_ref().unwrap();
+        let (start_pos, start_facing) = (st.pos, st.facing);
+        let at = place.as_ref().map(|p| p.at).unwrap_or(start_pos);
+        let object = place.as_ref().and_then(|p| p.object);
+        let forward = match object {
+            Some(o) => {
+                let d = (surfaces::nearest_footprint_point(self.scene, o, at) - at).with_y(0.0);
+                if d.length() > 1e-3 { d.normalize() } else { start_facing }
+            }
+            None => start_facing,
+        };
+        // Evaluate the body.
+        let body_result = {
+            let ctx = self.ctx();
+            let mut env = Env::new(&ctx, Frame { here: at, forward });
+            env.vars.extend(vars);
+            let mut out = BodyOut::default();
+            exec(&mut env, &def.body, &mut out).map(|_| (env.frame, out))
+        };
+        let (frame, out) = match body_result {
+            Ok(r) => r,
+            Err(Failure::Eval(e)) => return Err(self.from_action_eval(e, span, &name)),
+            Err(Failure::Require { condition, message, help }) => {
+                let mut d = Diagnostic::error(codes::REQUIREMENT, message).at(span, format!("this `{name}` cannot be done here")).also(condition, format!("required by `action {name}`"));
+                d.help = help;
+                return Err(d);
+            }
+        };
+        let hold = match hold {
+            Some(q) => self.duration(q)?,
+            None => out.hold.map(|h| h as f32).unwrap_or(DEFAULT_HOLD),
+        };
+        let kps: BTreeMap<String, Vec3> = out.keypoints.iter().map(|(k, (v, _))| (k.clone(), *v)).collect();
+        if std::env::var("CHOREO_DEBUG").is_ok() { eprintln!("DEBUG {name} at={at:?} here={:?} fwd={:?} kps={kps:?}", frame.here, frame.forward); }
+        if let Some(v) = checks::check_keypoints(&kps, self.scene.floor_height, &self.body).into_iter().next() {
+            let mut d = Diagnostic::error(v.code, v.message).at(span, format!("asks for an impossible `{}`", v.joint)).help(v.help);
+            for l in &lengths {
+                d = d.also(*l, "asked here");
+            }
+            if let Some((_, s)) = out.keypoints.get(&v.joint) {
+                d = d.also(*s, format!("`{}` placed here, in `action {name}`", v.joint));
+            }
+            return Err(d);
+        }
+        self.finish_act(span, name, object, frame, kps, hold, start_pos)
+    }
+
+    fn no_action(&self, actions: &[ActionDef], args: &[CallArg], span: Span) -> Diagnostic {
+        let first = match args.first() {
+            Some(CallArg::Word(w)) => w.value.clone(),
+            _ => String::new(),
+        };
+        let same: Vec<String> = actions.iter().filter(|a| actions::action_name(a).split(' ').next() == Some(first.as_str())).map(actions::signature).collect();
+        let text = self.c.sources.slice(span).trim().to_string();
+        let mut d = Diagnostic::error(codes::UNKNOWN_ACTION, format!("no action matches `{text}`")).at(span, "unknown action");
+        if !same.is_empty() {
+            let mut same = same;
+            same.dedup();
+            d = d.help(format!("`{first}` is written: {}", same.join("  |  ")));
+        } else {
+            let mut names: Vec<String> = actions.iter().map(|a| actions::action_name(a).split(' ').next().unwrap_or("").to_string()).collect();
+            names.extend(["walk_to", "start", "wait", "pose", "seed", "scene", "use", "alias"].map(String::from));
+            names.sort();
+            names.dedup();
+            d = d.help(match did_you_mean(&first, names.iter().map(|s| s.as_str())) {
+                Some(s) => format!("did you mean `{s}`? statements: {}", names.join(", ")),
+                None => format!("statements: {}", names.join(", ")),
+            });
+        }
+        d
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn finish_act(&mut self, span: Span, action: String, object: Option<usize>, frame: Frame, keypoints: BTreeMap<String, Vec3>, hold: f32, start_pos: Vec3) -> Result<(), Diagnostic> {
+        let line = self.line(span);
+        let here = frame.here;
+        if here.with_y(0.0).distance(start_pos.with_y(0.0)) > APPROACH_MIN {
+            let label = format!("the place to `{action}` at {}", self.scene.describe_floor_point(here));
+            let walk = self.plan_walk(&[], &Destination::Point(here), &[span], &[label], span)?;
+            let reached = object;
+            self.push_walk(walk, line);
+            self.state.as_mut().unwrap().current = reached;
+        }
+        if let Some(o) = object {
+            self.state.as_mut().unwrap().current = Some(o);
+        }
+        let st = self.state.as_mut().unwrap();
+        st.pos = here;
+        st.facing = frame.forward;
+        self.steps.push(plan::Step::Act(plan::Act {
+            line,
+            action,
+            object: object.map(|o| self.scene.objects[o].instance.clone()),
+            stand: p3(here),
+            facing: p3(frame.forward),
+            keypoints: keypoints.into_iter().map(|(k, v)| (k, p3(v))).collect(),
+            hold: plan::round(hold),
+        }));
+        Ok(())
+    }
+
+    // ---- pose --------------------------------------------------------------------------------
+
+    fn pose(&mut self, at: &Target, kps: &[Keypoint], facing: Option<&Target>, hold: Option<&Quantity>, span: Span) -> Result<(), Diagnostic> {
+        self.state();
+        let (object, here) = match at {
+            Target::Point(e) => (None, self.floor_point(e)?),
+            Target::Name(n) => {
+                let objects = self.object_candidates(n)?;
+                let a = self.approach(&objects, n.span, &n.value)?;
+                (a.object, a.at)
+            }
+        };
+        let forward = match (facing, object) {
+            (Some(f), _) => self.direction(f, here)?,
+            (None, Some(o)) => (surfaces::nearest_footprint_point(self.scene, o, here) - here).with_y(0.0).normalize_or(self.state().facing),
+            (None, None) => self.state().facing,
+        };
+        let frame = Frame { here, forward };
+        let mut values: BTreeMap<String, (Vec3, Span)> = BTreeMap::new();
+        let mut errors = Vec::new();
+        {
+            let ctx = self.ctx();
+            let env = Env::new(&ctx, frame);
+            for k in kps {
+                if joint_index(&k.joint.value).is_none() {
+                    errors.push(unknown_joint(&k.joint));
+                    continue;
+                }
+                match env.point(&k.value) {
+                    Ok(p) => {
+                        values.insert(k.joint.value.clone(), (p, k.span));
+                    }
+                    Err(e) => errors.push(self.from_eval(e)),
+                }
+            }
+        }
+        self.c.diags.extend(errors);
+        if values.len() != kps.len() {
+            return Ok(()); // errors already reported
+        }
+        let hold = match hold {
+            Some(q) => self.duration(q)?,
+            None => DEFAULT_HOLD,
+        };
+        let plain: BTreeMap<String, Vec3> = values.iter().map(|(k, v)| (k.clone(), v.0)).collect();
+        if let Some(v) = checks::check_keypoints(&plain, self.scene.floor_height, &self.body).into_iter().next() {
+            let at = values.get(&v.joint).map(|x| x.1).unwrap_or(span);
+            return Err(Diagnostic::error(v.code, v.message).at(at, "no human can take this").also(span, "in this pose").help(v.help));
+        }
+        let start = self.state().pos;
+        self.finish_act(span, "pose".into(), object, frame, plain, hold, start)
+    }
+}
+
+fn bad_unit(q: &Quantity, want: Dim, got: Dim) -> Diagnostic {
+    let text = format!("{}{}", q.value, q.unit.as_deref().unwrap_or(""));
+    Diagnostic::error(codes::BAD_UNIT, format!("expected {}, found {} `{text}`", want.noun(), got.noun()))
+        .at(q.span, format!("this is {}", got.noun()))
+        .help(format!("write {} with a unit: {}", want.noun(), want.units()))
+}
+
+// ---- action bodies -------------------------------------------------------------------------
+
+#[derive(Default)]
+struct BodyOut {
+    keypoints: BTreeMap<String, (Vec3, Span)>,
+    hold: Option<f64>,
+}
+
+enum Failure {
+    Eval(EvalError),
+    Require { condition: Span, message: String, help: Option<String> },
+}
+
+impl From<EvalError> for Failure {
+    fn from(e: EvalError) -> Self {
+        Failure::Eval(e)
+    }
+}
+
+fn exec(env: &mut Env, body: &[BodyStmt], out: &mut BodyOut) -> Result<(), Failure> {
+    for s in body {
+        match &s.kind {
+            BodyKind::Let { name, value } => {
+                let v = env.eval(value)?;
+                env.vars.insert(name.value.clone(), v);
+            }
+            BodyKind::StandAt(e) => {
+                let p = env.point(e)?;
+                env.frame.here = Vec3::new(p.x, env.floor(), p.z);
+            }
+            BodyKind::Face(e) => {
+                let d = env.point(e)?.with_y(0.0);
+                if d.length() < 1e-6 {
+                    return Err(EvalError::new(codes::BAD_VALUE, e.span, "cannot face a zero direction", "zero").into());
+                }
+                env.frame.forward = d.normalize();
+            }
+            BodyKind::Hold(e) => {
+                let t = env.number(e, Dim::Time)?;
+                out.hold = Some(t);
+            }
+            BodyKind::Require { condition, message, help } => {
+                if !env.bool(condition)? {
+                    return Err(Failure::Require { condition: condition.span, message: message.value.clone(), help: help.as_ref().map(|h| h.value.clone()) });
+                }
+            }
+            BodyKind::If { condition, then, otherwise } => {
+                if env.bool(condition)? {
+                    exec(env, then, out)?;
+                } else {
+                    exec(env, otherwise, out)?;
+                }
+            }
+            BodyKind::Keypoint(k) => {
+                let p = env.point(&k.value)?;
+                out.keypoints.insert(k.joint.value.clone(), (p, k.span));
+            }
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,17 @@
+//! The choreo language: text → AST (pest) → checked, resolved [`crate::plan::Plan`], with
+//! diagnostics (ariadne) for everything that can go wrong on the way.
+
+pub mod actions;
+pub mod ast;
+pub mod checks;
+pub mod compile;
+pub mod diagnostic;
+pub mod eval;
+pub mod names;
+pub mod parse;
+pub mod source;
+pub mod stdlib;
+pub mod value;
+
+pub use compile::{compile_path, compile_source, Options, Output};
+pub use diagnostic::{codes, Diagnostic, Severity};

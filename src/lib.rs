@@ -1,0 +1,12 @@
+//! choreo: a declarative language for human motion in 3D scenes.
+//!
+//! Data flows one way: `lang` (text → AST → [`plan::Plan`], resolving names against a
+//! [`scene::Scene`] and planning walks with [`nav`]) → engine → motion → export. Each module
+//! owns one step; see `docs/architecture.md`.
+
+pub mod body;
+pub mod cli;
+pub mod lang;
+pub mod nav;
+pub mod plan;
+pub mod scene;

@@ -1,0 +1,8 @@
+//! The `choreo` command line.
+
+use choreo::cli;
+use std::process::ExitCode;
+
+fn main() -> ExitCode {
+    cli::main()
+}

@@ -1,0 +1,133 @@
+//! A* over the walkable grid (pathfinding crate), to a point or to the surroundings of any of
+//! several objects (one search finds the nearest reachable instance of a category).
+
+use super::grid::{Cell, Grid};
+use crate::scene::Scene;
+use glam::{Vec2, Vec3};
+
+const STRAIGHT: u32 = 100;
+const DIAGONAL: u32 = 141;
+
+#[derive(Clone, Debug)]
+pub enum Destination {
+    Point(Vec3),
+    /// Any place within `reach` of one of these objects' footprints.
+    NearObjects { objects: Vec<usize>, reach: f32 },
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum NavError {
+    /// Nothing walkable within reach of the start (it is inside furniture or off the floor).
+    StartBlocked { at: Vec3 },
+    /// The destination point is inside furniture, too close to it, or off the floor.
+    DestinationBlocked { at: Vec3, blocker: Option<usize> },
+    /// No obstacle-free way between the two.
+    NoPath { from: Vec3 },
+}
+
+/// A grid path: cells from start to end, and which object was reached (for `NearObjects`).
+pub struct CellPath {
+    pub cells: Vec<Cell>,
+    pub reached: Option<usize>,
+}
+
+/// The free cell nearest to `p` within `radius` metres.
+pub fn nearest_free(grid: &Grid, p: Vec3, radius: f32) -> Option<Cell> {
+    let c = grid.cell_of(p);
+    if grid.is_free(c) {
+        return Some(c);
+    }
+    let r = (radius / grid.config.cell).ceil() as i32;
+    let mut best: Option<(f32, Cell)> = None;
+    for di in -r..=r {
+        for dj in -r..=r {
+            let q = (c.0 + di, c.1 + dj);
+            if grid.is_free(q) {
+                let d = grid.center(q).distance_squared(p);
+                if d <= radius * radius && best.is_none_or(|b| d < b.0) {
+                    best = Some((d, q));
+                }
+            }
+        }
+    }
+    best.map(|b| b.1)
+}
+
+pub fn search(grid: &Grid, scene: &Scene, from: Vec3, to: &Destination) -> Result<CellPath, NavError> {
+    let start = nearest_free(grid, from, 1.0).ok_or(NavError::StartBlocked { at: from })?;
+    let cell = grid.config.cell;
+    let cost_per_metre = STRAIGHT as f32 / cell;
+    match to {
+        Destination::Point(p) => {
+            let goal = nearest_free(grid, *p, 0.5).ok_or(NavError::DestinationBlocked { at: *p, blocker: grid.blocker_near(*p, 0.6) })?;
+            let goal_c = grid.center(goal);
+            let result = pathfinding::directed::astar::astar(
+                &start,
+                |c| neighbours(grid, *c),
+                |c| (grid.center(*c).distance(goal_c) * cost_per_metre * 0.999) as u32,
+                |c| *c == goal,
+            );
+            result.map(|(cells, _)| CellPath { cells, reached: None }).ok_or(NavError::NoPath { from })
+        }
+        Destination::NearObjects { objects, reach } => {
+            // Goal cells: free cells within `reach` of an object's real footprint.
+            let mut goals: std::collections::HashMap<Cell, usize> = Default::default();
+            for &o in objects {
+                let b = scene.objects[o].aabb;
+                let lo = grid.cell_of(Vec3::new(b.min.x - reach, 0.0, b.min.z - reach));
+                let hi = grid.cell_of(Vec3::new(b.max.x + reach, 0.0, b.max.z + reach));
+                for i in lo.0..=hi.0 {
+                    for j in lo.1..=hi.1 {
+                        let c = (i, j);
+                        if grid.is_free(c) && scene.distance_to_object(o, grid.center(c)) <= *reach {
+                            goals.entry(c).or_insert(o);
+                        }
+                    }
+                }
+            }
+            if goals.is_empty() {
+                return Err(NavError::DestinationBlocked { at: scene.objects[objects[0]].aabb.center(), blocker: None });
+            }
+            let rects: Vec<(Vec2, Vec2)> = objects
+                .iter()
+                .map(|&o| {
+                    let b = scene.objects[o].aabb;
+                    (Vec2::new(b.min.x, b.min.z), Vec2::new(b.max.x, b.max.z))
+                })
+                .collect();
+            let h = |c: &Cell| {
+                let p = grid.center(*c);
+                let p = Vec2::new(p.x, p.z);
+                let d = rects
+                    .iter()
+                    .map(|(lo, hi)| (p.clamp(*lo, *hi) - p).length() - reach)
+                    .fold(f32::INFINITY, f32::min)
+                    .max(0.0);
+                (d * cost_per_metre * 0.999) as u32
+            };
+            let result = pathfinding::directed::astar::astar(&start, |c| neighbours(grid, *c), h, |c| goals.contains_key(c));
+            let (cells, _) = result.ok_or(NavError::NoPath { from })?;
+            let reached = cells.last().and_then(|c| goals.get(c)).copied();
+            Ok(CellPath { cells, reached })
+        }
+    }
+}
+
+fn neighbours(grid: &Grid, c: Cell) -> impl Iterator<Item = (Cell, u32)> + '_ {
+    const STEPS: [(i32, i32); 8] = [(1, 0), (-1, 0), (0, 1), (0, -1), (1, 1), (1, -1), (-1, 1), (-1, -1)];
+    STEPS.into_iter().filter_map(move |(di, dj)| {
+        let n = (c.0 + di, c.1 + dj);
+        if !grid.is_free(n) {
+            return None;
+        }
+        if di != 0 && dj != 0 {
+            // No corner cutting between two blocked cells.
+            if !grid.is_free((c.0 + di, c.1)) || !grid.is_free((c.0, c.1 + dj)) {
+                return None;
+            }
+            Some((n, DIAGONAL))
+        } else {
+            Some((n, STRAIGHT))
+        }
+    })
+}
