@@ -25,6 +25,8 @@ use std::path::{Path, PathBuf};
 pub const REACH: f32 = 0.6;
 /// Default hold when neither the call nor the action says.
 pub const DEFAULT_HOLD: f32 = 2.0;
+/// How far from an action's standing point its approach walk may end.
+const ACTION_SNAP: f32 = 1.0;
 /// An action's standing point this far from the body or more gets its own approach walk.
 const APPROACH_MIN: f32 = 0.3;
 
@@ -290,6 +292,17 @@ struct Run<'c, 's> {
     start_facing_given: bool,
     steps: Vec<plan::Step>,
     body: Dimensions,
+}
+
+/// An action body evaluated at a place.
+struct Attempt {
+    frame: Frame,
+    keypoints: BTreeMap<String, Vec3>,
+    hold: f32,
+}
+
+fn ctx_current(state: &Option<State>) -> Option<usize> {
+    state.as_ref().and_then(|s| s.current)
 }
 
 /// Where an action or pose will be done: the object and the point the body arrives at.
@@ -559,7 +572,7 @@ impl<'c, 's> Run<'c, 's> {
             NavError::DestinationBlocked { at, blocker } => {
                 let what = blocker.map(|b| format!(" (`{}` is there)", self.scene.objects[b].instance)).unwrap_or_default();
                 Diagnostic::error(codes::UNREACHABLE, format!("{to} is not walkable{what}"))
-                    .at(span, format!("no free floor within 0.5 m of {}", self.scene.describe_floor_point(at)))
+                    .at(span, format!("no free floor near {}", self.scene.describe_floor_point(at)))
                     .help(format!("walk to a point on the floor at least {r:.2} m from furniture and walls"))
             }
             NavError::NoPath { .. } => Diagnostic::error(codes::UNREACHABLE, format!("no obstacle-free path from {from} to {to}"))
@@ -569,6 +582,11 @@ impl<'c, 's> Run<'c, 's> {
     }
 
     fn push_walk(&mut self, w: nav::Walk, line: usize) {
+        let target = w.reached;
+        self.push_walk_to(w, line, target);
+    }
+
+    fn push_walk_to(&mut self, w: nav::Walk, line: usize, target: Option<usize>) {
         let facing = w.route.goals.last().map(|g| g.tangent).unwrap_or(Vec3::Z);
         let from = w.route.points.first().copied().unwrap_or(w.end);
         let state = self.state.as_mut().unwrap();
@@ -580,7 +598,7 @@ impl<'c, 's> Run<'c, 's> {
         }
         self.steps.push(plan::Step::Walk(plan::Walk {
             line,
-            target: w.reached.map(|o| self.scene.objects[o].instance.clone()),
+            target: target.map(|o| self.scene.objects[o].instance.clone()),
             from: p3(from),
             to: p3(w.end),
             facing: p3(facing),
@@ -620,9 +638,10 @@ impl<'c, 's> Run<'c, 's> {
         };
         let name = actions::action_name(def);
         self.state();
-        // Bind parameters; the first object parameter is where the action happens.
+        // Bind the parameters. The first object parameter is where the action happens; when it
+        // is a category, the nearest instance on which the action can be done is taken.
         let mut vars: Vec<(String, Value)> = Vec::new();
-        let mut place: Option<Approach> = None;
+        let mut place: Option<(String, Vec<usize>, Span)> = None;
         let mut lengths: Vec<Span> = Vec::new();
         for (pname, ty, binding) in &m.bindings {
             let arg = match binding {
@@ -633,15 +652,12 @@ impl<'c, 's> Run<'c, 's> {
                 ("object", Some(CallArg::Word(w))) => {
                     let objects = self.object_candidates(w)?;
                     if place.is_none() {
-                        let a = self.approach(&objects, w.span, &w.value)?;
-                        let o = a.object.unwrap_or(objects[0]);
-                        place = Some(a);
-                        Value::Obj(o)
-                    } else {
-                        let ctx = self.ctx();
-                        let near = place.as_ref().map(|p| p.at).unwrap_or(Vec3::ZERO);
-                        Value::Obj(eval::resolve_object(&ctx, &w.value, w.span, near).map_err(|e| self.from_eval(e))?)
+                        place = Some((pname.value.clone(), objects, w.span));
+                        continue;
                     }
+                    let ctx = self.ctx();
+                    let near = self.state.as_ref().unwrap().pos;
+                    Value::Obj(eval::resolve_object(&ctx, &w.value, w.span, near).map_err(|e| self.from_eval(e))?)
                 }
                 ("object", None) => {
                     let Some(cur) = self.state().current else {
@@ -650,7 +666,8 @@ impl<'c, 's> Run<'c, 's> {
                             .help(format!("name it (see `{}`) or `walk_to` an object first", actions::signature(def))));
                     };
                     if place.is_none() {
-                        place = Some(Approach { object: Some(cur), at: self.state().pos });
+                        place = Some((pname.value.clone(), vec![cur], span));
+                        continue;
                     }
                     Value::Obj(cur)
                 }
@@ -681,43 +698,81 @@ impl<'c, 's> Run<'c, 's> {
             };
             vars.push((pname.value.clone(), value));
         }
-        let st = self.state.as_ref().unwrap();
-        let (start_pos, start_facing) = (st.pos, st.facing);
-        let at = place.as_ref().map(|p| p.at).unwrap_or(start_pos);
-        let object = place.as_ref().and_then(|p| p.object);
-        let forward = match object {
-            Some(o) => {
-                let d = (surfaces::nearest_footprint_point(self.scene, o, at) - at).with_y(0.0);
-                if d.length() > 1e-3 { d.normalize() } else { start_facing }
+        let hold = match hold {
+            Some(q) => Some(self.duration(q)?),
+            None => None,
+        };
+        let start_pos = self.state.as_ref().unwrap().pos;
+        let Some((param, mut candidates, word_span)) = place else {
+            let act = self.attempt(def, &name, &vars, None, start_pos, span, &lengths)?;
+            return self.finish_act(span, name, None, act.frame, act.keypoints, hold.unwrap_or(act.hold), start_pos);
+        };
+        let several = candidates.len() > 1;
+        let mut first_error: Option<Diagnostic> = None;
+        let mut tried = 0;
+        while !candidates.is_empty() && tried < 6 {
+            tried += 1;
+            let approach = match self.approach(&candidates, word_span, self.c.sources.slice(word_span).to_string().as_str()) {
+                Ok(a) => a,
+                Err(d) => {
+                    first_error.get_or_insert(d);
+                    break;
+                }
+            };
+            let object = approach.object.unwrap_or(candidates[0]);
+            let mut vars = vars.clone();
+            vars.push((param.clone(), Value::Obj(object)));
+            match self.attempt(def, &name, &vars, Some((object, approach.at)), start_pos, span, &lengths) {
+                Ok(act) => return self.finish_act(span, name, Some(object), act.frame, act.keypoints, hold.unwrap_or(act.hold), start_pos),
+                Err(d) => {
+                    first_error.get_or_insert(d);
+                    candidates.retain(|c| *c != object);
+                    // The body's current object was one of the candidates and failed: later
+                    // tries walk to the others.
+                    if let Some(st) = self.state.as_mut() {
+                        if st.current == Some(object) {
+                            st.current = None;
+                        }
+                    }
+                }
             }
-            None => start_facing,
+        }
+        let mut d = first_error.expect("at least one attempt");
+        if several && tried > 1 {
+            d = d.note(format!("the {tried} nearest matching objects were tried; none allows `{name}`"));
+        }
+        Err(d)
+    }
+
+    /// Evaluate an action body at a place and check its keypoints against the body.
+    #[allow(clippy::too_many_arguments)]
+    fn attempt(&self, def: &ActionDef, name: &str, vars: &[(String, Value)], place: Option<(usize, Vec3)>, start_pos: Vec3, span: Span, lengths: &[Span]) -> Result<Attempt, Diagnostic> {
+        let start_facing = self.state.as_ref().map(|s| s.facing).unwrap_or(Vec3::Z);
+        let (at, forward) = match place {
+            Some((o, at)) => {
+                let d = (surfaces::nearest_footprint_point(self.scene, o, at) - at).with_y(0.0);
+                (at, if d.length() > 1e-3 { d.normalize() } else { start_facing })
+            }
+            None => (start_pos, start_facing),
         };
-        // Evaluate the body.
-        let body_result = {
-            let ctx = self.ctx();
-            let mut env = Env::new(&ctx, Frame { here: at, forward });
-            env.vars.extend(vars);
-            let mut out = BodyOut::default();
-            exec(&mut env, &def.body, &mut out).map(|_| (env.frame, out))
-        };
-        let (frame, out) = match body_result {
-            Ok(r) => r,
-            Err(Failure::Eval(e)) => return Err(self.from_action_eval(e, span, &name)),
+        let ctx = Ctx { current: place.map(|p| p.0).or(ctx_current(&self.state)), ..self.ctx() };
+        let mut env = Env::new(&ctx, Frame { here: at, forward });
+        env.vars.extend(vars.iter().cloned());
+        let mut out = BodyOut::default();
+        match exec(&mut env, &def.body, &mut out) {
+            Ok(()) => {}
+            Err(Failure::Eval(e)) => return Err(self.from_action_eval(e, span, name)),
             Err(Failure::Require { condition, message, help }) => {
                 let mut d = Diagnostic::error(codes::REQUIREMENT, message).at(span, format!("this `{name}` cannot be done here")).also(condition, format!("required by `action {name}`"));
                 d.help = help;
                 return Err(d);
             }
-        };
-        let hold = match hold {
-            Some(q) => self.duration(q)?,
-            None => out.hold.map(|h| h as f32).unwrap_or(DEFAULT_HOLD),
-        };
-        let kps: BTreeMap<String, Vec3> = out.keypoints.iter().map(|(k, (v, _))| (k.clone(), *v)).collect();
-        if std::env::var("CHOREO_DEBUG").is_ok() { eprintln!("DEBUG {name} at={at:?} here={:?} fwd={:?} kps={kps:?}", frame.here, frame.forward); }
-        if let Some(v) = checks::check_keypoints(&kps, self.scene.floor_height, &self.body).into_iter().next() {
+        }
+        let frame = env.frame;
+        let keypoints: BTreeMap<String, Vec3> = out.keypoints.iter().map(|(k, (v, _))| (k.clone(), *v)).collect();
+        if let Some(v) = checks::check_keypoints(&keypoints, self.scene.floor_height, &self.body).into_iter().next() {
             let mut d = Diagnostic::error(v.code, v.message).at(span, format!("asks for an impossible `{}`", v.joint)).help(v.help);
-            for l in &lengths {
+            for l in lengths {
                 d = d.also(*l, "asked here");
             }
             if let Some((_, s)) = out.keypoints.get(&v.joint) {
@@ -725,7 +780,7 @@ impl<'c, 's> Run<'c, 's> {
             }
             return Err(d);
         }
-        self.finish_act(span, name, object, frame, kps, hold, start_pos)
+        Ok(Attempt { frame, keypoints, hold: out.hold.map(|h| h as f32).unwrap_or(DEFAULT_HOLD) })
     }
 
     fn no_action(&self, actions: &[ActionDef], args: &[CallArg], span: Span) -> Diagnostic {
@@ -759,10 +814,8 @@ impl<'c, 's> Run<'c, 's> {
         let here = frame.here;
         if here.with_y(0.0).distance(start_pos.with_y(0.0)) > APPROACH_MIN {
             let label = format!("the place to `{action}` at {}", self.scene.describe_floor_point(here));
-            let walk = self.plan_walk(&[], &Destination::Point(here), &[span], &[label], span)?;
-            let reached = object;
-            self.push_walk(walk, line);
-            self.state.as_mut().unwrap().current = reached;
+            let walk = self.plan_walk(&[], &Destination::Around(here, ACTION_SNAP), &[span], &[label], span)?;
+            self.push_walk_to(walk, line, object);
         }
         if let Some(o) = object {
             self.state.as_mut().unwrap().current = Some(o);

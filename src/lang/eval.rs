@@ -419,13 +419,14 @@ impl<'a, 'c> Env<'a, 'c> {
         let ob = &scene.objects[o];
         let b = ob.aabb;
         let len = |x: f32| Value::Num(x as f64, Dim::Length);
-        if name == "face" {
+        if name == "face" || name == "face_normal" {
             let args = args.unwrap_or(&[]);
             if args.len() != 1 {
-                return Err(EvalError::new(codes::TYPE_MISMATCH, span, "`.face(height)` takes one length", "here"));
+                return Err(EvalError::new(codes::TYPE_MISMATCH, span, format!("`.{name}(height)` takes one length"), "here"));
             }
             let h = self.number(&args[0], Dim::Length)?;
-            return Ok(Value::Vec(surfaces::face_at_height(scene, o, here, h as f32)));
+            let (p, n) = surfaces::face_at_height(scene, o, here, h as f32);
+            return Ok(Value::Vec(if name == "face" { p } else { n }));
         }
         if args.is_some() {
             return Err(EvalError::new(codes::TYPE_MISMATCH, span, format!("`.{name}` takes no arguments"), "here"));
@@ -467,9 +468,10 @@ impl<'a, 'c> Env<'a, 'c> {
     }
 }
 
-pub const OBJECT_MEMBERS: [&str; 18] = [
+pub const OBJECT_MEMBERS: [&str; 19] = [
     "center", "top", "bottom", "front", "height", "width", "depth", "name", "category", "has_seat", "seat",
     "seat_height", "seat_front", "seat_facing", "has_backrest", "surface", "surface_height", "face(height)",
+    "face_normal(height)",
 ];
 
 pub const BODY_MEMBERS: [&str; 10] = [

@@ -30,7 +30,7 @@ pub fn plan_walk(grid: &Grid, scene: &Scene, from: Vec3, via: &[Vec3], to: &Dest
     }
     let cells = search::search(grid, scene, cur, to).map_err(|e| (via.len(), e))?;
     let target = match to {
-        Destination::Point(p) => *p,
+        Destination::Point(p) | Destination::Around(p, _) => *p,
         Destination::NearObjects { .. } => cells.cells.last().map(|c| grid.center(*c)).unwrap_or(cur),
     };
     let leg = path::smooth(grid, &cells.cells, cur, target);

@@ -11,6 +11,9 @@ const DIAGONAL: u32 = 141;
 #[derive(Clone, Debug)]
 pub enum Destination {
     Point(Vec3),
+    /// The walkable place nearest to a point, within a radius (where an action's standing
+    /// point is under a table, the walk ends beside it and the transition does the rest).
+    Around(Vec3, f32),
     /// Any place within `reach` of one of these objects' footprints.
     NearObjects { objects: Vec<usize>, reach: f32 },
 }
@@ -58,8 +61,9 @@ pub fn search(grid: &Grid, scene: &Scene, from: Vec3, to: &Destination) -> Resul
     let cell = grid.config.cell;
     let cost_per_metre = STRAIGHT as f32 / cell;
     match to {
-        Destination::Point(p) => {
-            let goal = nearest_free(grid, *p, 0.5).ok_or(NavError::DestinationBlocked { at: *p, blocker: grid.blocker_near(*p, 0.6) })?;
+        Destination::Point(p) | Destination::Around(p, _) => {
+            let radius = if let Destination::Around(_, r) = to { *r } else { 0.5 };
+            let goal = nearest_free(grid, *p, radius).ok_or(NavError::DestinationBlocked { at: *p, blocker: grid.blocker_near(*p, 0.6) })?;
             let goal_c = grid.center(goal);
             let result = pathfinding::directed::astar::astar(
                 &start,

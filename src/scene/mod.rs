@@ -32,6 +32,8 @@ pub struct SceneObject {
     pub category: String,
     pub triangles: Vec<Triangle>,
     pub aabb: Aabb,
+    /// What a walking body can bump into, projected on the floor (filled in by `Scene::new`).
+    pub footprint: Vec<surfaces::FootprintTriangle>,
 }
 
 #[derive(Clone, Debug)]
@@ -54,6 +56,10 @@ impl Scene {
             bounds.union(&o.aabb);
         }
         let floor_height = surfaces::floor_height(&objects, &bounds);
+        let mut objects = objects;
+        for o in &mut objects {
+            o.footprint = surfaces::footprint(o, floor_height);
+        }
         let mut scene = Scene { name, up, objects, floor_height, bounds, default_start, warnings: Vec::new() };
         if let Some(w) = surfaces::up_axis_warning(&scene) {
             scene.warnings.push(w);

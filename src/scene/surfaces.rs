@@ -77,13 +77,28 @@ pub fn up_axis_warning(scene: &Scene) -> Option<String> {
     }
 }
 
-/// Triangles of an object inside the walking slab (or all of them, for objects wholly above or
-/// below it), which is what a body can bump into.
-fn blocking_triangles(scene: &Scene, o: &SceneObject) -> Vec<Triangle> {
-    let lo = scene.floor_height + SLAB_LOW;
-    let hi = scene.floor_height + SLAB_HIGH;
-    let inside: Vec<Triangle> = o.triangles.iter().filter(|t| t.max_y() >= lo && t.min_y() <= hi).copied().collect();
-    if inside.is_empty() { o.triangles.clone() } else { inside }
+/// One blocking triangle on the floor plane, with its bounds for quick rejection.
+#[derive(Clone, Copy, Debug)]
+pub struct FootprintTriangle {
+    pub xz: [Vec2; 3],
+    pub min: Vec2,
+    pub max: Vec2,
+}
+
+/// The object's triangles inside the walking slab (or all of them, for objects wholly above or
+/// below it: a carpet, a ceiling lamp), projected on the floor: what a body can bump into.
+pub fn footprint(o: &SceneObject, floor: f32) -> Vec<FootprintTriangle> {
+    let lo = floor + SLAB_LOW;
+    let hi = floor + SLAB_HIGH;
+    let inside: Vec<&Triangle> = o.triangles.iter().filter(|t| t.max_y() >= lo && t.min_y() <= hi).collect();
+    let chosen: Vec<&Triangle> = if inside.is_empty() { o.triangles.iter().collect() } else { inside };
+    chosen
+        .into_iter()
+        .map(|t| {
+            let xz = t.xz();
+            FootprintTriangle { xz, min: xz[0].min(xz[1]).min(xz[2]), max: xz[0].max(xz[1]).max(xz[2]) }
+        })
+        .collect()
 }
 
 /// The point of the object's footprint nearest to `p`, at floor height.
@@ -92,37 +107,84 @@ pub fn nearest_footprint_point(scene: &Scene, object: usize, p: Vec3) -> Vec3 {
     let q = Vec2::new(p.x, p.z);
     let mut best = Vec2::new(o.aabb.center().x, o.aabb.center().z);
     let mut best_d = f32::INFINITY;
-    for t in blocking_triangles(scene, o) {
-        let c = closest_point_in_triangle_2d(q, t.xz());
+    for t in &o.footprint {
+        // Distance to the triangle's bounds is a lower bound of the distance to it.
+        let d_box = (t.min - q).max(q - t.max).max(Vec2::ZERO).length_squared();
+        if d_box >= best_d {
+            continue;
+        }
+        let c = closest_point_in_triangle_2d(q, t.xz);
         let d = c.distance_squared(q);
         if d < best_d {
             best_d = d;
             best = c;
+            if d == 0.0 {
+                break;
+            }
         }
     }
     Vec3::new(best.x, scene.floor_height, best.y)
 }
 
-/// Where a horizontal line from `from` toward the object meets its surface at height `h`
-/// above the floor. Objects with nothing at that height (a hand above a low cabinet) give the
-/// nearest point of the footprint, lifted to `h`.
-pub fn face_at_height(scene: &Scene, object: usize, from: Vec3, h: f32) -> Vec3 {
+/// The object's footprint as an oriented box: centre, unit axes and half extents, from the
+/// principal axes of its vertices on the floor plane.
+pub fn footprint_box(o: &SceneObject) -> (Vec2, [Vec2; 2], [f32; 2]) {
+    let pts: Vec<Vec2> = o.triangles.iter().flat_map(|t| t.xz()).collect();
+    let n = pts.len().max(1) as f32;
+    let mean = pts.iter().copied().sum::<Vec2>() / n;
+    let (mut sxx, mut sxz, mut szz) = (0.0, 0.0, 0.0);
+    for p in &pts {
+        let d = *p - mean;
+        sxx += d.x * d.x;
+        sxz += d.x * d.y;
+        szz += d.y * d.y;
+    }
+    let angle = 0.5 * (2.0 * sxz).atan2(sxx - szz);
+    let u = Vec2::new(angle.cos(), angle.sin());
+    let v = u.perp();
+    let (mut lo, mut hi) = (Vec2::splat(f32::INFINITY), Vec2::splat(f32::NEG_INFINITY));
+    for p in &pts {
+        let q = Vec2::new((*p - mean).dot(u), (*p - mean).dot(v));
+        lo = lo.min(q);
+        hi = hi.max(q);
+    }
+    let mid = (lo + hi) * 0.5;
+    let centre = mean + u * mid.x + v * mid.y;
+    (centre, [u, v], [(hi.x - lo.x) * 0.5, (hi.y - lo.y) * 0.5])
+}
+
+/// The point at height `h` on the side of the object that faces `from`, in front of `from`,
+/// and that side's outward horizontal normal. The side is a face of the footprint's oriented
+/// box (furniture is box-like; one panel edge must not turn the whole shelf); the point is
+/// pushed in to the real surface when the mesh is recessed there (an open shelf).
+pub fn face_at_height(scene: &Scene, object: usize, from: Vec3, h: f32) -> (Vec3, Vec3) {
     let o = &scene.objects[object];
     let y = scene.floor_height + h;
-    let near = nearest_footprint_point(scene, object, from);
-    let origin = Vec3::new(from.x, y, from.z);
-    let mut dir = Vec3::new(near.x - from.x, 0.0, near.z - from.z);
-    if dir.length_squared() < 1e-8 {
-        dir = Vec3::new(o.aabb.center().x - from.x, 0.0, o.aabb.center().z - from.z);
+    let (c, axes, half) = footprint_box(o);
+    let f = Vec2::new(from.x, from.z) - c;
+    // The face whose outside `from` is most clearly in.
+    let mut best = (f32::NEG_INFINITY, Vec2::X, 0usize);
+    for (k, axis) in axes.iter().enumerate() {
+        for sign in [1.0f32, -1.0] {
+            let n = *axis * sign;
+            let score = f.dot(n) / half[k].max(0.05);
+            if score > best.0 {
+                best = (score, n, k);
+            }
+        }
     }
-    let dir = dir.normalize_or(Vec3::Z);
-    let hit = o.triangles.iter().filter_map(|t| t.ray_hit(origin, dir)).fold(f32::INFINITY, f32::min);
-    // Accept the hit only if it is not far behind the footprint (a ray through a gap).
-    if hit.is_finite() && hit <= Vec2::new(near.x - from.x, near.z - from.z).length() + 0.6 {
-        origin + dir * hit
-    } else {
-        Vec3::new(near.x, y, near.z)
-    }
+    let (_, n, k) = best;
+    let along = axes[1 - k];
+    let margin = (half[1 - k] - 0.1).max(0.0);
+    let t = f.dot(along).clamp(-margin, margin);
+    let on_face = c + n * half[k] + along * t;
+    // Recessed mesh: cast back into the object from in front of the face.
+    let origin = Vec3::new(on_face.x + n.x * 0.3, y, on_face.y + n.y * 0.3);
+    let dir = Vec3::new(-n.x, 0.0, -n.y);
+    let hit = o.triangles.iter().filter_map(|tr| tr.ray_hit(origin, dir)).fold(f32::INFINITY, f32::min);
+    let depth = if hit.is_finite() { (hit - 0.3).clamp(0.0, 0.35) } else { 0.0 };
+    let p = on_face - n * depth;
+    (Vec3::new(p.x, y, p.y), Vec3::new(n.x, 0.0, n.y))
 }
 
 /// A horizontal surface of an object: its height above the floor and its triangles.
