@@ -358,6 +358,9 @@ impl<'c, 's> Run<'c, 's> {
     fn default_start(&self) -> Vec3 {
         if let Some((a, b)) = self.scene.default_start {
             let p = self.scene.floor_point(a, b);
+            if self.grid.is_free(self.grid.cell_of(p)) {
+                return p;
+            }
             if let Some(c) = nav::search::nearest_free(self.grid, p, 1.0) {
                 return self.grid.center(c);
             }

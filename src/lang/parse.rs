@@ -111,9 +111,10 @@ struct Builder {
 }
 
 impl Builder {
+    /// The pair's span without the whitespace pest lets trail inside it.
     fn span(&self, pair: &Pair<Rule>) -> Span {
-        let s = pair.as_span();
-        Span::new(self.source, s.start(), s.end())
+        let start = pair.as_span().start();
+        Span::new(self.source, start, start + pair.as_str().trim_end().len())
     }
 
     fn spanned_str(&self, pair: &Pair<Rule>) -> Spanned<String> {

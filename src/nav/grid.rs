@@ -71,6 +71,9 @@ impl Grid {
                     g.fill_polygon(&t.0, |g, i| g.floor[i] = true);
                     floor_area += t.area();
                 }
+                if o.passable {
+                    continue;
+                }
                 let poly = t.clip_to_slab(lo, hi);
                 if poly.len() >= 3 {
                     g.fill_polygon(&poly, |g, i| {

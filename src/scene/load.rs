@@ -86,7 +86,8 @@ pub fn load_bytes(name: &str, obj: &[u8], sidecar: Option<Sidecar>, up: Option<U
             existing.triangles.extend(triangles);
             existing.aabb.union(&aabb);
         } else {
-            objects.push(SceneObject { instance: renamed, file_name: instance, category, triangles, aabb, footprint: Vec::new() });
+            let passable = sidecar.is_passable(&instance);
+            objects.push(SceneObject { instance: renamed, file_name: instance, category, triangles, aabb, footprint: Vec::new(), passable });
         }
     }
     if objects.is_empty() {

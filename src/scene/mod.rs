@@ -34,6 +34,8 @@ pub struct SceneObject {
     pub aabb: Aabb,
     /// What a walking body can bump into, projected on the floor (filled in by `Scene::new`).
     pub footprint: Vec<surfaces::FootprintTriangle>,
+    /// Named, but not an obstacle (an open door).
+    pub passable: bool,
 }
 
 #[derive(Clone, Debug)]

@@ -5,6 +5,7 @@
 //!     up: Some(Z),                          // the file's up axis
 //!     scale: 1.0,                           // file units → metres
 //!     exclude: ["Carpet_*", "Chandelier_*"],// objects to drop (`*` matches any run of characters)
+//!     passable: ["Door_*"],                 // objects kept as names but not obstacles (open doors)
 //!     rename: {"SofaC_01_001": "living_room_sofa"},
 //!     relabel: {"ShoeRack_01_001": "shelf"},// category override
 //!     start: Some((2.0, 0.0)),              // default start, scene horizontal coordinates
@@ -35,6 +36,7 @@ pub struct Sidecar {
     pub up: Option<UpAxis>,
     pub scale: Option<f32>,
     pub exclude: Vec<String>,
+    pub passable: Vec<String>,
     pub rename: BTreeMap<String, String>,
     pub relabel: BTreeMap<String, String>,
     pub start: Option<(f32, f32)>,
@@ -47,6 +49,10 @@ impl Sidecar {
 
     pub fn excludes(&self, instance: &str) -> bool {
         self.exclude.iter().any(|pattern| glob_match(pattern, instance))
+    }
+
+    pub fn is_passable(&self, instance: &str) -> bool {
+        self.passable.iter().any(|pattern| glob_match(pattern, instance))
     }
 }
 
