@@ -13,6 +13,7 @@ struct ChoreoParser;
 /// Parse one file. A syntax error is a single diagnostic at the first place the grammar could
 /// not continue, listing what it expected there in words a user knows.
 pub fn parse(source: SourceId, text: &str) -> Result<File, Diagnostic> {
+    check_nesting(source, text)?;
     let mut pairs = ChoreoParser::parse(Rule::file, text).map_err(|e| syntax_error(source, text, e))?;
     let file = pairs.next().expect("grammar: file");
     let b = Builder { source };
@@ -25,6 +26,39 @@ pub fn parse(source: SourceId, text: &str) -> Result<File, Diagnostic> {
         }
     }
     Ok(File { items })
+}
+
+/// Deepest `(`/`{`/`[` nesting accepted. The parser and the evaluator recurse per level, and
+/// no choreography needs more than a handful.
+pub const MAX_NESTING: usize = 48;
+
+fn check_nesting(source: SourceId, text: &str) -> Result<(), Diagnostic> {
+    let mut depth = 0usize;
+    let mut in_string = false;
+    let mut in_comment = false;
+    for (i, c) in text.char_indices() {
+        match c {
+            '\n' => {
+                in_comment = false;
+                in_string = false;
+            }
+            _ if in_comment => {}
+            '"' => in_string = !in_string,
+            _ if in_string => {}
+            '#' => in_comment = true,
+            '(' | '{' | '[' => {
+                depth += 1;
+                if depth > MAX_NESTING {
+                    return Err(Diagnostic::error(codes::SYNTAX, "syntax error: nested too deeply")
+                        .at(Span::new(source, i, i + 1), format!("more than {MAX_NESTING} levels of brackets"))
+                        .help("split the expression with `let` in an action, or simplify it"));
+                }
+            }
+            ')' | '}' | ']' => depth = depth.saturating_sub(1),
+            _ => {}
+        }
+    }
+    Ok(())
 }
 
 fn syntax_error(source: SourceId, text: &str, e: pest::error::Error<Rule>) -> Diagnostic {
@@ -72,7 +106,7 @@ fn describe(rule: Rule) -> Option<&'static str> {
         Rule::quantity | Rule::signed_quantity | Rule::number => "a number with a unit (`1.4m`, `3s`)",
         Rule::integer => "a whole number",
         Rule::string | Rule::string_inner => "a quoted string",
-        Rule::point => "a point `(x, y)`",
+        Rule::point | Rule::paren => "a point `(x, y)`",
         Rule::name | Rule::ident | Rule::call_word | Rule::pattern_word => "a name",
         Rule::target => "an object name or a point `(x, y)`",
         Rule::axis => "`x`, `y` or `z`",
@@ -403,6 +437,14 @@ impl Builder {
             }
             Rule::quantity => Expr { kind: ExprKind::Quantity(self.quantity(p, false)), span },
             Rule::point => self.point(p),
+            Rule::paren => {
+                let mut parts: Vec<Expr> = p.into_inner().map(|x| self.expr(x)).collect();
+                if parts.len() == 1 {
+                    parts.pop().unwrap()
+                } else {
+                    Expr { kind: ExprKind::Vector(parts), span }
+                }
+            }
             Rule::string => Expr { kind: ExprKind::Str(self.string(p).value), span },
             Rule::ident => Expr { kind: ExprKind::Ident(p.as_str().to_string()), span },
             r => unreachable!("grammar: expr {r:?}"),

@@ -108,7 +108,12 @@ pub fn closest_point_in_triangle_2d(p: Vec2, t: [Vec2; 3]) -> Vec2 {
     best
 }
 
+/// Inside or on the edge. A degenerate triangle (a wall seen edge-on) has no inside: callers
+/// measure its edges.
 pub fn point_in_triangle_2d(p: Vec2, t: [Vec2; 3]) -> bool {
+    if (t[1] - t[0]).perp_dot(t[2] - t[0]).abs() < 1e-10 {
+        return false;
+    }
     let s = |a: Vec2, b: Vec2| (b - a).perp_dot(p - a);
     let (d0, d1, d2) = (s(t[0], t[1]), s(t[1], t[2]), s(t[2], t[0]));
     let neg = d0 < 0.0 || d1 < 0.0 || d2 < 0.0;
