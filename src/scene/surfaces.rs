@@ -126,31 +126,61 @@ pub fn nearest_footprint_point(scene: &Scene, object: usize, p: Vec3) -> Vec3 {
     Vec3::new(best.x, scene.floor_height, best.y)
 }
 
-/// The object's footprint as an oriented box: centre, unit axes and half extents, from the
-/// principal axes of its vertices on the floor plane.
-pub fn footprint_box(o: &SceneObject) -> (Vec2, [Vec2; 2], [f32; 2]) {
+/// An oriented box on the floor plane, from the principal axes of a point set.
+#[derive(Clone, Copy, Debug)]
+pub struct FloorBox {
+    pub centre: Vec2,
+    pub axes: [Vec2; 2],
+    pub half: [f32; 2],
+}
+
+impl FloorBox {
+    /// The smallest-area rectangle around the points, its orientation searched in half-degree
+    /// steps (principal axes would tilt an L-shaped sofa by 45°).
+    pub fn of_points(pts: &[Vec2]) -> FloorBox {
+        let mut best: Option<(f32, FloorBox)> = None;
+        for step in 0..180 {
+            let angle = (step as f32 * 0.5).to_radians();
+            let u = Vec2::new(angle.cos(), angle.sin());
+            let v = u.perp();
+            let (mut lo, mut hi) = (Vec2::splat(f32::INFINITY), Vec2::splat(f32::NEG_INFINITY));
+            for p in pts {
+                let q = Vec2::new(p.dot(u), p.dot(v));
+                lo = lo.min(q);
+                hi = hi.max(q);
+            }
+            let area = (hi.x - lo.x) * (hi.y - lo.y);
+            // Ties (squares, circles) keep the first, axis-aligned, orientation.
+            if best.as_ref().is_none_or(|b| area < b.0 * 0.999) {
+                let mid = (lo + hi) * 0.5;
+                let b = FloorBox { centre: u * mid.x + v * mid.y, axes: [u, v], half: [(hi.x - lo.x) * 0.5, (hi.y - lo.y) * 0.5] };
+                best = Some((area, b));
+            }
+        }
+        best.map(|b| b.1).unwrap_or(FloorBox { centre: Vec2::ZERO, axes: [Vec2::X, Vec2::Y], half: [0.0, 0.0] })
+    }
+
+    /// The side that `p` is most clearly outside of: its outward normal and which axis it is on.
+    pub fn side_toward(&self, p: Vec2) -> (Vec2, usize) {
+        let f = p - self.centre;
+        let mut best = (f32::NEG_INFINITY, Vec2::X, 0usize);
+        for (k, axis) in self.axes.iter().enumerate() {
+            for sign in [1.0f32, -1.0] {
+                let n = *axis * sign;
+                let score = f.dot(n) / self.half[k].max(0.05);
+                if score > best.0 {
+                    best = (score, n, k);
+                }
+            }
+        }
+        (best.1, best.2)
+    }
+}
+
+/// The object's footprint as an oriented box.
+pub fn footprint_box(o: &SceneObject) -> FloorBox {
     let pts: Vec<Vec2> = o.triangles.iter().flat_map(|t| t.xz()).collect();
-    let n = pts.len().max(1) as f32;
-    let mean = pts.iter().copied().sum::<Vec2>() / n;
-    let (mut sxx, mut sxz, mut szz) = (0.0, 0.0, 0.0);
-    for p in &pts {
-        let d = *p - mean;
-        sxx += d.x * d.x;
-        sxz += d.x * d.y;
-        szz += d.y * d.y;
-    }
-    let angle = 0.5 * (2.0 * sxz).atan2(sxx - szz);
-    let u = Vec2::new(angle.cos(), angle.sin());
-    let v = u.perp();
-    let (mut lo, mut hi) = (Vec2::splat(f32::INFINITY), Vec2::splat(f32::NEG_INFINITY));
-    for p in &pts {
-        let q = Vec2::new((*p - mean).dot(u), (*p - mean).dot(v));
-        lo = lo.min(q);
-        hi = hi.max(q);
-    }
-    let mid = (lo + hi) * 0.5;
-    let centre = mean + u * mid.x + v * mid.y;
-    (centre, [u, v], [(hi.x - lo.x) * 0.5, (hi.y - lo.y) * 0.5])
+    FloorBox::of_points(&pts)
 }
 
 /// The point at height `h` on the side of the object that faces `from`, in front of `from`,
@@ -160,24 +190,12 @@ pub fn footprint_box(o: &SceneObject) -> (Vec2, [Vec2; 2], [f32; 2]) {
 pub fn face_at_height(scene: &Scene, object: usize, from: Vec3, h: f32) -> (Vec3, Vec3) {
     let o = &scene.objects[object];
     let y = scene.floor_height + h;
-    let (c, axes, half) = footprint_box(o);
-    let f = Vec2::new(from.x, from.z) - c;
-    // The face whose outside `from` is most clearly in.
-    let mut best = (f32::NEG_INFINITY, Vec2::X, 0usize);
-    for (k, axis) in axes.iter().enumerate() {
-        for sign in [1.0f32, -1.0] {
-            let n = *axis * sign;
-            let score = f.dot(n) / half[k].max(0.05);
-            if score > best.0 {
-                best = (score, n, k);
-            }
-        }
-    }
-    let (_, n, k) = best;
-    let along = axes[1 - k];
-    let margin = (half[1 - k] - 0.1).max(0.0);
-    let t = f.dot(along).clamp(-margin, margin);
-    let on_face = c + n * half[k] + along * t;
+    let b = footprint_box(o);
+    let (n, k) = b.side_toward(Vec2::new(from.x, from.z));
+    let along = b.axes[1 - k];
+    let margin = (b.half[1 - k] - 0.1).max(0.0);
+    let t = (Vec2::new(from.x, from.z) - b.centre).dot(along).clamp(-margin, margin);
+    let on_face = b.centre + n * b.half[k] + along * t;
     // Recessed mesh: cast back into the object from in front of the face.
     let origin = Vec3::new(on_face.x + n.x * 0.3, y, on_face.y + n.y * 0.3);
     let dir = Vec3::new(-n.x, 0.0, -n.y);
@@ -399,11 +417,20 @@ fn seat_at(scene: &Scene, object: usize, s: &Surface, p: Vec2, from2: Vec2) -> S
     }
     let nearest = hits.iter().map(|h| h.0).fold(f32::INFINITY, f32::min);
     let back: Vec2 = hits.iter().filter(|h| h.0 <= nearest + 0.05).map(|h| h.1).sum();
+    let seat_box = FloorBox::of_points(&s.triangles.iter().flat_map(|t| t.xz()).collect::<Vec<_>>());
     let (facing, has_backrest) = if nearest.is_finite() && back.length() > 1e-3 {
-        (-back.normalize(), true)
+        // Furniture is box-like: square the facing to the seat's sides (a corner between a
+        // backrest and an arm would otherwise face diagonally).
+        let raw = -back.normalize();
+        let square = [seat_box.axes[0], -seat_box.axes[0], seat_box.axes[1], -seat_box.axes[1]]
+            .into_iter()
+            .max_by(|a, b| a.dot(raw).total_cmp(&b.dot(raw)))
+            .unwrap_or(raw);
+        (square, true)
     } else {
-        // No backrest (stool, bench, bed edge): sit facing back the way we came.
-        ((from2 - p).normalize_or(Vec2::Y), false)
+        // No backrest (stool, bench, bed edge): sit facing out over the seat's edge on the
+        // side we came from.
+        (seat_box.side_toward(from2).0, false)
     };
     // Walk from the seat point along the facing until we leave the surface: the front edge.
     let mut front = p;

@@ -1,0 +1,98 @@
+//! The `choreo` binary: exit codes, output streams and files, as scripts and editors see them.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn choreo(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_choreo")).args(args).current_dir(env!("CARGO_MANIFEST_DIR")).output().unwrap()
+}
+
+fn text(b: &[u8]) -> String {
+    String::from_utf8_lossy(b).into_owned()
+}
+
+fn temp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("choreo-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d.join(name)
+}
+
+#[test]
+fn check_is_silent_and_succeeds_on_a_clean_script() {
+    let out = choreo(&["check", "scripts/demo.choreo"]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert!(out.stdout.is_empty());
+}
+
+#[test]
+fn check_fails_with_the_diagnostic_on_a_bad_script() {
+    let script = temp("bad.choreo");
+    std::fs::write(&script, "walk_to shlef\n").unwrap();
+    let out = choreo(&["check", script.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = text(&out.stderr);
+    assert!(err.contains("E0002") && err.contains("did you mean `shelf`") && err.contains("bad.choreo:1:9"), "{err}");
+}
+
+#[test]
+fn check_speaks_json_for_editors() {
+    let script = temp("bad_json.choreo");
+    std::fs::write(&script, "walk_to shelf\ngrab at 3s\n").unwrap();
+    let out = choreo(&["check", script.to_str().unwrap(), "--format", "json"]);
+    assert_eq!(out.status.code(), Some(1));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON on stdout");
+    let d = &v["diagnostics"][0];
+    assert_eq!(d["code"], "E0005");
+    assert_eq!(d["severity"], "error");
+    assert_eq!(d["primary"]["line"], 2);
+    assert_eq!(d["primary"]["column"], 9);
+    assert!(d["help"].as_str().unwrap().contains("m, cm or mm"));
+}
+
+#[test]
+fn plan_prints_ron_that_reads_back() {
+    let out = choreo(&["plan", "scripts/demo.choreo"]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let plan = choreo::plan::Plan::from_ron(&text(&out.stdout)).expect("RON plan");
+    assert!(plan.steps.len() >= 3);
+}
+
+#[test]
+fn plan_to_a_file_writes_it_whole_and_not_at_all_on_errors() {
+    let good = temp("plan.ron");
+    let out = choreo(&["plan", "scripts/demo.choreo", "-o", good.to_str().unwrap()]);
+    assert!(out.status.success());
+    assert!(choreo::plan::Plan::from_ron(&std::fs::read_to_string(&good).unwrap()).is_ok());
+
+    let script = temp("unreachable.choreo");
+    std::fs::write(&script, "walk_to (-6, 5)\n").unwrap();
+    let bad = temp("never.ron");
+    let out = choreo(&["plan", script.to_str().unwrap(), "-o", bad.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(!bad.exists(), "no output file on errors");
+}
+
+#[test]
+fn run_says_plainly_that_motion_is_not_built_yet_and_writes_nothing() {
+    let target = temp("demo.usda");
+    let out = choreo(&["run", "scripts/demo.choreo", "-o", target.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(text(&out.stderr).contains("motion synthesis is not built yet"));
+    assert!(!target.exists());
+}
+
+#[test]
+fn scene_lists_objects_categories_and_what_they_afford() {
+    let out = choreo(&["scene"]);
+    assert!(out.status.success());
+    let s = text(&out.stdout);
+    assert!(s.contains("SofaC_01_001") && s.contains("sofa") && s.contains("sit at 0.49 m (backrest)"), "{s}");
+    assert!(s.contains("walkable floor"));
+}
+
+#[test]
+fn a_missing_script_is_an_error_naming_it() {
+    let out = choreo(&["check", "no/such/script.choreo"]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(text(&out.stderr).contains("no/such/script.choreo"));
+}
