@@ -96,3 +96,29 @@ fn a_missing_script_is_an_error_naming_it() {
     assert_eq!(out.status.code(), Some(1));
     assert!(text(&out.stderr).contains("no/such/script.choreo"));
 }
+
+#[test]
+fn every_example_script_checks_clean_on_the_default_scene() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scripts");
+    let mut n = 0;
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "choreo") {
+            let out = choreo(&["check", path.to_str().unwrap()]);
+            assert!(out.status.success(), "{}: {}", path.display(), text(&out.stderr));
+            assert!(out.stderr.is_empty(), "{}: no warnings either: {}", path.display(), text(&out.stderr));
+            n += 1;
+        }
+    }
+    assert!(n >= 4);
+}
+
+#[test]
+fn a_two_hundred_statement_script_compiles_clean() {
+    let t = std::time::Instant::now();
+    let out = choreo(&["plan", "tests/fixtures/two_hundred.choreo"]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    // Measured ≈0.2 s (hyperfine, see the README); the bound only catches a regression by an
+    // order of magnitude on a loaded machine.
+    assert!(t.elapsed().as_secs_f64() < 5.0);
+}

@@ -111,6 +111,7 @@ fn planning_a_path_across_the_house_is_fast() {
     }
     let per = t.elapsed().as_secs_f64() / runs as f64;
     // The budget is 100 ms; the bound here is loose so a loaded CI machine does not flake.
+    eprintln!("path across the house: {:.1} ms (mean of {runs})", per * 1e3);
     assert!(per < 0.25, "{:.1} ms per path across the house", per * 1e3);
 }
 
