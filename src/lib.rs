@@ -4,6 +4,9 @@
 //! [`scene::Scene`] and planning walks with [`nav`]) → engine → motion → export. Each module
 //! owns one step; see `docs/architecture.md`.
 
+// Diagnostics travel in `Err` on cold paths; boxing them would only add noise.
+#![allow(clippy::result_large_err)]
+
 pub mod body;
 pub mod cli;
 pub mod lang;

@@ -4,6 +4,7 @@
 
 use choreo::lang::{self, Diagnostic, Output};
 use choreo::plan::{Act, Plan, Step, Walk};
+#[allow(unused_imports)]
 pub use choreo::plan::Plan as PlanT;
 use choreo::scene::Scene;
 
