@@ -10,6 +10,7 @@
 pub mod body;
 pub mod cli;
 pub mod lang;
+pub mod motion;
 pub mod nav;
 pub mod plan;
 pub mod scene;

@@ -1,6 +1,8 @@
-//! The body choreo animates. For now its proportions (what the compiler needs to tell a
-//! reachable keypoint from an impossible one); the skeleton and skinned mesh come with the
-//! body issue and must agree with these numbers.
+//! The body choreo animates: the SMPL-24 skeleton with the CC0 MakeHuman proportions, forward
+//! kinematics, and the proportions the compiler checks keypoints against.
 
 pub mod dimensions;
 pub mod joints;
+pub mod skeleton;
+
+pub use skeleton::{Skeleton, WorldPose, JOINTS};
