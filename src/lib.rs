@@ -9,6 +9,8 @@
 
 pub mod body;
 pub mod cli;
+pub mod data;
+pub mod eval;
 pub mod lang;
 pub mod motion;
 pub mod nav;

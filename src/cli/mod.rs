@@ -76,6 +76,11 @@ enum Command {
         #[arg(long)]
         seed: Option<u64>,
     },
+    /// Motion data: `choreo data report [DIR]` retargets every clip and measures it.
+    Data {
+        #[command(subcommand)]
+        command: DataCommand,
+    },
     /// List a scene's objects, categories, sizes and the surfaces actions can use.
     Scene {
         /// Scene OBJ file. Default: the embedded small house.
@@ -85,6 +90,17 @@ enum Command {
         /// Also draw the walkable floor as a text map.
         #[arg(long)]
         map: bool,
+    },
+}
+
+#[derive(Subcommand)]
+enum DataCommand {
+    /// Retarget every BVH clip under DIR and report foot skate (source vs retargeted) and the
+    /// bone-direction error per joint.
+    Report {
+        /// Folder of motion files (searched recursively).
+        #[arg(default_value = "../shared/mocap")]
+        dir: PathBuf,
     },
 }
 
@@ -126,6 +142,22 @@ pub fn main() -> ExitCode {
                 common.script.display()
             );
             ExitCode::from(2)
+        }
+        Command::Data { command: DataCommand::Report { dir } } => {
+            let files = crate::data::report::motion_files(&dir);
+            if files.is_empty() {
+                eprintln!("error: no .bvh or .bvh.gz files under `{}`", dir.display());
+                return ExitCode::from(1);
+            }
+            let (mut ok, mut errors) = (Vec::new(), Vec::new());
+            for f in &files {
+                match crate::data::report::report_clip(f) {
+                    Ok(r) => ok.push(r),
+                    Err(e) => errors.push(e),
+                }
+            }
+            print!("{}", crate::data::report::render(&ok, &errors));
+            if errors.is_empty() { ExitCode::SUCCESS } else { ExitCode::from(1) }
         }
         Command::Scene { scene, up, map } => scene_listing::run(scene.as_deref(), up.map(Into::into), map),
     }
