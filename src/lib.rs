@@ -11,6 +11,7 @@ pub mod body;
 pub mod cli;
 pub mod data;
 pub mod eval;
+pub mod export;
 pub mod lang;
 pub mod motion;
 pub mod nav;

@@ -1,9 +1,17 @@
 #!/usr/bin/env bash
 # The project's test command (README): sets up what the tests need on a fresh machine, then
 # runs the whole suite in release mode (a debug build of the later neural stages is ~50×
-# slower). Needs: a Rust toolchain and access to crates.io.
+# slower). Needs: a Rust toolchain, Python 3 with venv, and access to crates.io and PyPI.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+
+# usd-core validates our USD output (tools/validate_usd.py); it ships no usdchecker binary.
+USD_CORE_VERSION=26.11
+if ! .venv/bin/python -c "import pxr.UsdSkel" 2>/dev/null; then
+  python3 -m venv .venv
+  .venv/bin/pip install --quiet --disable-pip-version-check "usd-core==${USD_CORE_VERSION}"
+fi
+export CHOREO_PYTHON="$PWD/.venv/bin/python"
 
 cargo build --release --locked --all-targets
 cargo test --release --locked "$@"

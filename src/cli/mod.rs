@@ -1,6 +1,7 @@
 //! Commands: `check`, `plan`, `run`, `scene`. Each reads its inputs, calls the library and
 //! reports; nothing here knows how a step works inside.
 
+mod convert;
 mod scene_listing;
 
 use crate::lang::{self, Output};
@@ -76,6 +77,15 @@ enum Command {
         #[arg(long)]
         seed: Option<u64>,
     },
+    /// Convert one motion clip (BVH, .bvh.gz) to our skeleton and write it (.usda, .bvh).
+    Convert {
+        clip: PathBuf,
+        #[arg(short, long)]
+        output: PathBuf,
+        /// The clip is Z-up.
+        #[arg(long, value_enum, default_value = "y")]
+        up: Up,
+    },
     /// Motion data: `choreo data report [DIR]` retargets every clip and measures it.
     Data {
         #[command(subcommand)]
@@ -101,6 +111,15 @@ enum DataCommand {
         /// Folder of motion files (searched recursively).
         #[arg(default_value = "../shared/mocap")]
         dir: PathBuf,
+    },
+    /// Rebuild the shipped body mesh from the MakeHuman GLB (developers).
+    Body {
+        #[arg(long, default_value = "../shared/body/makehuman/mh_hm08_game_engine.glb")]
+        glb: PathBuf,
+        #[arg(long, default_value = "../shared/body/makehuman/smpl_to_game_engine.json")]
+        map: PathBuf,
+        #[arg(short, long, default_value = "assets/body/body.safetensors")]
+        output: PathBuf,
     },
 }
 
@@ -143,6 +162,7 @@ pub fn main() -> ExitCode {
             );
             ExitCode::from(2)
         }
+        Command::Convert { clip, output, up } => convert::run(&clip, &output, matches!(up, Up::Z)),
         Command::Data { command: DataCommand::Report { dir } } => {
             let files = crate::data::report::motion_files(&dir);
             if files.is_empty() {
@@ -158,6 +178,33 @@ pub fn main() -> ExitCode {
             }
             print!("{}", crate::data::report::render(&ok, &errors));
             if errors.is_empty() { ExitCode::SUCCESS } else { ExitCode::from(1) }
+        }
+        Command::Data { command: DataCommand::Body { glb, map, output } } => {
+            let map: std::collections::HashMap<String, String> = match std::fs::read_to_string(&map)
+                .map_err(|e| e.to_string())
+                .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).map_err(|e| e.to_string()))
+                .and_then(|v| serde_json::from_value(v["map"].clone()).map_err(|e| e.to_string()))
+            {
+                Ok(m) => m,
+                Err(e) => {
+                    eprintln!("error: {}: {e}", map.display());
+                    return ExitCode::from(1);
+                }
+            };
+            match crate::body::mesh::BodyMesh::from_glb(&glb, &map) {
+                Ok(mesh) => {
+                    if let Err(e) = write_atomically(&output, &mesh.to_safetensors()) {
+                        eprintln!("error: cannot write `{}`: {e}", output.display());
+                        return ExitCode::from(1);
+                    }
+                    eprintln!("{}: {} vertices, {} triangles", output.display(), mesh.positions.len(), mesh.triangles.len());
+                    ExitCode::SUCCESS
+                }
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    ExitCode::from(1)
+                }
+            }
         }
         Command::Scene { scene, up, map } => scene_listing::run(scene.as_deref(), up.map(Into::into), map),
     }

@@ -1,0 +1,35 @@
+//! `choreo convert CLIP -o OUT`: one motion clip, retargeted, written in the format the output's
+//! extension names.
+
+use super::write_atomically;
+use crate::body::mesh::BodyMesh;
+use crate::export::{self, Take};
+use std::path::Path;
+use std::process::ExitCode;
+
+pub fn run(clip: &Path, output: &Path, z_up: bool) -> ExitCode {
+    let ext = output.extension().and_then(|e| e.to_str()).unwrap_or("").to_ascii_lowercase();
+    if !matches!(ext.as_str(), "usda" | "bvh") {
+        eprintln!("error: `{}`: choreo writes .usda and .bvh (.npz and .html are not built yet)", output.display());
+        return ExitCode::from(1);
+    }
+    let r = match crate::data::load_motion(clip, z_up) {
+        Ok(r) => r,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(1);
+        }
+    };
+    let take = Take { motion: &r.motion, mesh: Some(BodyMesh::get()), scene: None, doc: format!("choreo convert {}", clip.display()) };
+    let text = match ext.as_str() {
+        "usda" => export::usd::write(&take),
+        _ => export::bvh::write(&take),
+    };
+    if let Err(e) = write_atomically(output, text.as_bytes()) {
+        eprintln!("error: cannot write `{}`: {e}", output.display());
+        return ExitCode::from(1);
+    }
+    let mean = r.bone_error_deg.iter().map(|b| b.1).sum::<f32>() / r.bone_error_deg.len().max(1) as f32;
+    eprintln!("{}: {} frames ({:.1} s at 30 fps), mean bone-direction error {mean:.2}°", output.display(), r.motion.len(), r.motion.duration());
+    ExitCode::SUCCESS
+}

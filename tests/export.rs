@@ -1,0 +1,143 @@
+//! Motion out: USD that usd-core validates and whose joints sit where choreo's FK puts them,
+//! BVH that choreo's own importer reads back to the same joint positions, and clear errors
+//! for bad clips. The fixtures are real clips (tests/fixtures/mocap, with their licences).
+
+use choreo::body::mesh::BodyMesh;
+use choreo::body::Skeleton;
+use choreo::export::{self, Take};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn fixture(p: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/mocap").join(p)
+}
+
+fn temp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("choreo-export-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d.join(name)
+}
+
+/// The Python with usd-core that `tools/test.sh` sets up.
+fn python() -> PathBuf {
+    if let Ok(p) = std::env::var("CHOREO_PYTHON") {
+        return PathBuf::from(p);
+    }
+    let venv = Path::new(env!("CARGO_MANIFEST_DIR")).join(".venv/bin/python");
+    assert!(venv.exists(), "USD validation needs Python with usd-core: run tools/test.sh (it creates .venv), or set CHOREO_PYTHON");
+    venv
+}
+
+fn validate(usd: &Path, joints: Option<&Path>) -> (bool, String) {
+    let mut cmd = Command::new(python());
+    cmd.arg(Path::new(env!("CARGO_MANIFEST_DIR")).join("tools/validate_usd.py")).arg(usd);
+    if let Some(j) = joints {
+        cmd.arg("--joints").arg(j);
+    }
+    let out = cmd.output().expect("python runs");
+    (out.status.success(), format!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr)))
+}
+
+fn joints_json(motion: &choreo::motion::Motion, path: &Path) {
+    let skel = Skeleton::get();
+    let frames: Vec<Vec<[f32; 3]>> = motion.positions(skel).iter().map(|f| f.iter().map(|p| p.to_array()).collect()).collect();
+    std::fs::write(path, serde_json::json!({ "positions": frames }).to_string()).unwrap();
+}
+
+#[test]
+fn a_bandai_walk_converts_to_usd_that_validates_with_joints_where_our_fk_puts_them() {
+    let r = choreo::data::load_motion(&fixture("bandai/dataset-2_walk_normal_013.bvh.gz"), false).unwrap();
+    assert_eq!(r.motion.fps, 30.0);
+    let usd = temp("walk.usda");
+    let take = Take { motion: &r.motion, mesh: Some(BodyMesh::get()), scene: None, doc: "test".into() };
+    std::fs::write(&usd, export::usd::write(&take)).unwrap();
+    let j = temp("walk_joints.json");
+    joints_json(&r.motion, &j);
+    let (ok, msg) = validate(&usd, Some(&j));
+    assert!(ok, "{msg}");
+}
+
+#[test]
+fn usd_with_a_scene_carries_the_scene_geometry_and_still_validates() {
+    let r = choreo::data::load_motion(&fixture("cmu/69_73_30fps.bvh.gz"), false).unwrap();
+    let scene = choreo::scene::embedded::small_house(None).unwrap();
+    let usd = temp("cmu_in_house.usda");
+    let take = Take { motion: &r.motion, mesh: Some(BodyMesh::get()), scene: Some(&scene), doc: "test".into() };
+    let text = export::usd::write(&take);
+    assert!(text.contains("def Xform \"Scene\"") && text.contains("def Mesh \"SofaC_01_001\""));
+    std::fs::write(&usd, text).unwrap();
+    let (ok, msg) = validate(&usd, None);
+    assert!(ok, "{msg}");
+}
+
+#[test]
+fn the_validator_catches_what_usd_validators_miss() {
+    let r = choreo::data::load_motion(&fixture("bandai/dataset-2_walk_normal_013.bvh.gz"), false).unwrap();
+    let take = Take { motion: &r.motion, mesh: Some(BodyMesh::get()), scene: None, doc: "test".into() };
+    let good = export::usd::write(&take);
+    let broken = [
+        good.replace("quatf[] rotations", "float4[] rotations"),
+        good.replacen("int[] primvars:skel:jointIndices = [", "int[] primvars:skel:jointIndices = [31, ", 1).replacen(", 0, ", ", ", 1),
+        good.replace("upAxis = \"Y\"", "upAxis = \"Z\""),
+    ];
+    for (k, text) in broken.iter().enumerate() {
+        let p = temp(&format!("broken{k}.usda"));
+        std::fs::write(&p, text).unwrap();
+        assert!(!validate(&p, None).0, "broken file {k} passed validation");
+    }
+}
+
+#[test]
+fn bvh_export_reads_back_to_the_same_joint_positions() {
+    let skel = Skeleton::get();
+    for clip in ["bandai/dataset-2_walk_normal_013.bvh.gz", "cmu/69_73_30fps.bvh.gz"] {
+        let r = choreo::data::load_motion(&fixture(clip), false).unwrap();
+        let take = Take { motion: &r.motion, mesh: None, scene: None, doc: String::new() };
+        let text = export::bvh::write(&take);
+        let back = choreo::data::bvh::Bvh::parse("export.bvh", &text).unwrap();
+        assert_eq!(back.frames.len(), r.motion.len());
+        assert!((back.fps() - 30.0).abs() < 1e-3);
+        let order = export::bvh::depth_first();
+        let mut worst: f32 = 0.0;
+        for f in 0..r.motion.len() {
+            let ours = r.motion.pose(skel, f).positions;
+            let (theirs, _) = back.world(f);
+            for (k, &j) in order.iter().enumerate() {
+                worst = worst.max(ours[j].distance(theirs[k]));
+            }
+        }
+        assert!(worst < 1e-3, "{clip}: BVH round trip differs by {:.3} mm", worst * 1e3);
+    }
+}
+
+#[test]
+fn convert_writes_usd_and_bvh_and_nothing_on_bad_input() {
+    let bin = env!("CARGO_BIN_EXE_choreo");
+    let clip = fixture("bandai/dataset-2_walk_normal_013.bvh.gz");
+    for ext in ["usda", "bvh"] {
+        let out = temp(&format!("converted.{ext}"));
+        let r = Command::new(bin).args(["convert", clip.to_str().unwrap(), "-o", out.to_str().unwrap()]).output().unwrap();
+        assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+        assert!(out.exists());
+    }
+    let text = choreo::data::read::text(&clip).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    let motion_at = lines.iter().position(|l| l.starts_with("MOTION")).unwrap();
+    let cases = [
+        ("truncated", lines[..lines.len() - 5].join("\n"), "truncated"),
+        ("channels", { let mut l = lines.clone(); let short = l[motion_at + 5].rsplitn(2, ' ').nth(1).unwrap().to_string(); let mut v: Vec<String> = l.iter().map(|s| s.to_string()).collect(); v[motion_at + 5] = short; l.clear(); v.join("\n") }, "channels"),
+        ("nan", { let mut v: Vec<String> = lines.iter().map(|s| s.to_string()).collect(); v[motion_at + 4] = v[motion_at + 4].replacen(' ', " nan ", 1); v.join("\n") }, "not a finite number"),
+        ("empty", { let mut v: Vec<String> = lines[..motion_at + 3].iter().map(|s| s.to_string()).collect(); v[motion_at + 1] = "Frames: 0".into(); v.join("\n") }, "at least one"),
+        ("unknown joints", text.replace("Hips", "Pelvis_Bone").replace("UpperLeg_L", "Thigh_Left"), "no joint map fits"),
+    ];
+    for (what, body, expect) in cases {
+        let bad = temp(&format!("bad_{}.bvh", what.replace(' ', "_")));
+        std::fs::write(&bad, body).unwrap();
+        let out = temp(&format!("bad_{}.usda", what.replace(' ', "_")));
+        let r = Command::new(bin).args(["convert", bad.to_str().unwrap(), "-o", out.to_str().unwrap()]).output().unwrap();
+        let err = String::from_utf8_lossy(&r.stderr);
+        assert_eq!(r.status.code(), Some(1), "{what}: {err}");
+        assert!(err.contains(bad.file_name().unwrap().to_str().unwrap()) && err.contains(expect), "{what}: {err}");
+        assert!(!out.exists(), "{what}: no output on errors");
+    }
+}
