@@ -141,3 +141,41 @@ fn convert_writes_usd_and_bvh_and_nothing_on_bad_input() {
         assert!(!out.exists(), "{what}: no output on errors");
     }
 }
+
+#[test]
+fn an_hdm05_grab_high_clip_converts_from_asf_amc_and_reaches_up() {
+    let r = choreo::data::load_motion(&fixture("hdm05/HDM_mm_grabHighR_018_120.amc.gz"), false).unwrap();
+    assert_eq!(r.motion.fps, 30.0, "120 fps resampled to 30");
+    let skel = Skeleton::get();
+    let pos = r.motion.positions(skel);
+    let top = pos.iter().map(|p| p[23].y).fold(0.0, f32::max);
+    let start = pos[0][23].y;
+    assert!(top > start + 0.5, "the right hand rises to grab high: {start:.2} → {top:.2} m");
+    let toes = pos.iter().map(|p| p[10].y.min(p[11].y)).fold(f32::MAX, f32::min);
+    assert!((-0.02..0.06).contains(&toes), "feet on the floor: lowest toe {toes:.3} m");
+    let usd = temp("grab.usda");
+    std::fs::write(&usd, export::usd::write(&Take { motion: &r.motion, mesh: Some(BodyMesh::get()), scene: None, doc: "grab".into() })).unwrap();
+    let j = temp("grab_joints.json");
+    joints_json(&r.motion, &j);
+    let (ok, msg) = validate(&usd, Some(&j));
+    assert!(ok, "{msg}");
+}
+
+#[test]
+fn a_walk_faces_the_way_it_goes_and_keeps_its_feet_on_the_floor() {
+    let skel = Skeleton::get();
+    for clip in ["bandai/dataset-2_walk_normal_013.bvh.gz", "cmu/69_73_30fps.bvh.gz"] {
+        let r = choreo::data::load_motion(&fixture(clip), false).unwrap();
+        let m = &r.motion;
+        let (a, b) = (m.root[0], m.root[m.len() / 3]);
+        let travel = (b - a).with_y(0.0).normalize();
+        let facing = (m.rotations[0][0] * glam::Vec3::Z).with_y(0.0).normalize();
+        assert!(travel.dot(facing) > 0.7, "{clip}: walks where it faces ({travel} vs {facing})");
+        // Left joints are on the body's left: +X when facing +Z, i.e. facing × up points right.
+        let p = m.pose(skel, 0).positions;
+        let right = facing.cross(glam::Vec3::Y);
+        assert!((p[2] - p[1]).dot(right) > 0.1, "{clip}: the right hip is on the right");
+        let lowest = m.positions(skel).iter().map(|q| q[10].y.min(q[11].y)).fold(f32::MAX, f32::min);
+        assert!((-0.02..0.06).contains(&lowest), "{clip}: lowest toe {lowest:.3} m");
+    }
+}

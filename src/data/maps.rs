@@ -36,16 +36,32 @@ pub const CMU: JointMap = JointMap {
     name: "cmu",
     metres_per_unit: 0.0254 / 0.45,
     joints: [
-        Some("Hips"), Some("LeftUpLeg"), Some("RightUpLeg"), Some("LowerBack"), Some("LeftLeg"), Some("RightLeg"),
-        Some("Spine"), Some("LeftFoot"), Some("RightFoot"), Some("Spine1"), Some("LeftToeBase"), Some("RightToeBase"),
+        Some("Hips"), Some("LeftUpLeg"), Some("RightUpLeg"), Some("Spine"), Some("LeftLeg"), Some("RightLeg"),
+        None, Some("LeftFoot"), Some("RightFoot"), Some("Spine1"), Some("LeftToeBase"), Some("RightToeBase"),
         Some("Neck1"), Some("LeftShoulder"), Some("RightShoulder"), Some("Head"), Some("LeftArm"), Some("RightArm"),
         Some("LeftForeArm"), Some("RightForeArm"), Some("LeftHand"), Some("RightHand"), None, None,
     ],
-    hand_tips: [Some("LeftFingerBase"), Some("RightFingerBase")],
+    // `LowerBack`, `Neck`, `*FingerBase` sit at their parents (zero offsets): not usable.
+    hand_tips: [Some("LeftHandIndex1"), Some("RightHandIndex1")],
     drop_first_frame: true,
 };
 
-pub const ALL: [&JointMap; 2] = [&BANDAI, &CMU];
+/// HDM05 (and CMU) ASF/AMC: positions are bone ends, named by bone; 120 fps; the ASF
+/// `units` give metres. The collars start where the thorax ends.
+pub const ASF: JointMap = JointMap {
+    name: "asf",
+    metres_per_unit: 1.0,
+    joints: [
+        Some("root"), Some("lhipjoint"), Some("rhipjoint"), Some("lowerback"), Some("lfemur"), Some("rfemur"),
+        None, Some("ltibia"), Some("rtibia"), Some("upperback"), Some("lfoot"), Some("rfoot"), Some("thorax"),
+        Some("thorax"), Some("thorax"), Some("upperneck"), Some("lclavicle"), Some("rclavicle"), Some("lhumerus"),
+        Some("rhumerus"), Some("lradius"), Some("rradius"), None, None,
+    ],
+    hand_tips: [Some("lhand"), Some("rhand")],
+    drop_first_frame: false,
+};
+
+pub const ALL: [&JointMap; 3] = [&BANDAI, &CMU, &ASF];
 
 /// The map whose joint names a skeleton has.
 pub fn detect(names: impl Fn(&str) -> bool) -> Option<&'static JointMap> {

@@ -17,5 +17,9 @@ pub fn text(path: &Path) -> Result<String, DataError> {
     } else {
         bytes
     };
-    String::from_utf8(bytes).map_err(|_| DataError::new(&name, "not a text file (invalid UTF-8)"))
+    // Comments in older files are Latin-1; the data itself is ASCII.
+    if bytes.iter().take(4096).filter(|b| **b == 0).count() > 0 {
+        return Err(DataError::new(&name, "not a text file"));
+    }
+    Ok(String::from_utf8_lossy(&bytes).into_owned())
 }

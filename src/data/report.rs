@@ -1,9 +1,8 @@
 //! The retargeting report: per clip, foot skate of the source and of the retargeted motion
-//! (right toe joint, `eval::skate::joint_skate`) and the bone-direction error per joint.
+//! (right toe joint, `eval::skate::joint_skate`, both at 30 fps) and the bone-direction error
+//! per bone.
 
-use super::bvh::Bvh;
-use super::maps;
-use super::retarget::{retarget, SourceClip};
+use super::retarget::retarget;
 use super::DataError;
 use crate::body::Skeleton;
 use crate::eval::skate::joint_skate;
@@ -43,7 +42,7 @@ pub fn motion_files(dir: &Path) -> Vec<PathBuf> {
                 todo.push(p);
             } else {
                 let n = p.to_string_lossy();
-                if n.ends_with(".bvh") || n.ends_with(".bvh.gz") {
+                if n.ends_with(".bvh") || n.ends_with(".bvh.gz") || n.ends_with(".amc") || n.ends_with(".amc.gz") {
                     out.push(p);
                 }
             }
@@ -55,18 +54,26 @@ pub fn motion_files(dir: &Path) -> Vec<PathBuf> {
 
 pub fn report_clip(path: &Path) -> Result<ClipReport, DataError> {
     let name = path.display().to_string();
-    let bvh = Bvh::load(path)?;
-    let map = maps::detect(|n| bvh.joint(n).is_some()).ok_or_else(|| DataError::new(&name, "unknown skeleton: no joint map fits its joint names (known: bandai, cmu)"))?;
-    let clip = SourceClip::from_bvh(&name, &bvh, map, false);
+    let (clip, map) = super::load_source(path, false)?;
     let r = retarget(&clip, map)?;
+    // Skate is per frame: compare both at choreo's 30 fps.
+    let motion = r.motion.resample(crate::motion::FPS);
     let toe = clip.joint(map.joints[11].unwrap()).unwrap();
-    let src_track: Vec<_> = clip.positions.iter().map(|f| f[toe]).collect();
+    let step = clip.fps / crate::motion::FPS;
+    let src_track: Vec<_> = (0..motion.len())
+        .map(|k| {
+            let t = k as f32 * step;
+            let i = (t.floor() as usize).min(clip.positions.len() - 1);
+            let j = (i + 1).min(clip.positions.len() - 1);
+            clip.positions[i][toe].lerp(clip.positions[j][toe], t - i as f32)
+        })
+        .collect();
     let skel = Skeleton::get();
-    let ours: Vec<_> = (0..r.motion.len()).map(|f| r.motion.pose(skel, f).positions[11]).collect();
+    let ours: Vec<_> = (0..motion.len()).map(|f| motion.pose(skel, f).positions[11]).collect();
     Ok(ClipReport {
         path: name,
         source: map.name,
-        frames: r.motion.len(),
+        frames: motion.len(),
         skate_source: joint_skate(&src_track),
         skate_retargeted: joint_skate(&ours),
         bone_error_deg: r.bone_error_deg,
@@ -85,7 +92,7 @@ pub fn render(reports: &[ClipReport], errors: &[DataError]) -> String {
         ));
     }
     let mut groups: Vec<(&str, Vec<&ClipReport>)> = Vec::new();
-    for src in ["bandai", "cmu"] {
+    for src in ["bandai", "cmu", "asf"] {
         groups.push((src, reports.iter().filter(|r| r.source == src).collect()));
     }
     groups.push(("walking clips", reports.iter().filter(|r| r.is_walk()).collect()));

@@ -79,7 +79,9 @@ fn directions(j: usize, p: &[Vec3; JOINTS]) -> Option<(Vec3, Vec3)> {
         if bend.length() > 0.2 * fore.length() { bend } else { shoulders.cross(up) }
     };
     Some(match j {
-        0 => (p[3] - p[0], lateral(1, 2)),
+        // The hip line and the trunk (pelvis to chest): spines curve differently between
+        // skeletons, so the pelvis must not take its pitch from the first spine bone.
+        0 => (lateral(1, 2), p[9] - p[0]),
         3 => (p[6] - p[3], shoulders),
         6 => (p[9] - p[6], shoulders),
         9 => (p[12] - p[9], shoulders),
@@ -110,7 +112,9 @@ fn frame_of(primary: Vec3, secondary: Vec3) -> Option<Mat3> {
 
 pub struct Retargeted {
     pub motion: Motion,
-    /// Mean angle (degrees) between our bone and the source's, per joint with a mapped child.
+    /// Mean angle (degrees) between our bone and the source's, per bone, named by the joint it
+    /// ends at (`left_knee`: the thigh). A joint with several children (pelvis, spine3) aligns
+    /// its first bone exactly; its other bones show how the skeletons' proportions differ.
     pub bone_error_deg: Vec<(String, f32)>,
 }
 
@@ -162,7 +166,10 @@ pub fn retarget(clip: &SourceClip, map: &JointMap) -> Result<Retargeted, DataErr
             }
         }
         prev = Some(local);
-        let root = p[0] * scale;
+        // Place the root so our hips' midpoint lands on the source's (scaled): the pelvis
+        // joint sits at different heights above the hips in different skeletons.
+        let hips = |q: &[Vec3; JOINTS]| (q[1] + q[2]) * 0.5;
+        let root = hips(&p) * scale - world[0] * (hips(&rest) - rest[0]);
         // Bone-direction error of the result against the source.
         let ours = skel.fk(root, &local).positions;
         for j in 1..JOINTS {
@@ -172,8 +179,8 @@ pub fn retarget(clip: &SourceClip, map: &JointMap) -> Result<Retargeted, DataErr
             }
             let a = (ours[j] - ours[parent]).normalize_or_zero();
             let b = (p[j] - p[parent]).normalize_or_zero();
-            err_sum[parent] += a.dot(b).clamp(-1.0, 1.0).acos().to_degrees() as f64;
-            err_n[parent] += 1;
+            err_sum[j] += a.dot(b).clamp(-1.0, 1.0).acos().to_degrees() as f64;
+            err_n[j] += 1;
         }
         motion.push(root, local);
     }
