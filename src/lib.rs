@@ -15,5 +15,6 @@ pub mod export;
 pub mod lang;
 pub mod motion;
 pub mod nav;
+pub mod npz;
 pub mod plan;
 pub mod scene;

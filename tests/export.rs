@@ -179,3 +179,67 @@ fn a_walk_faces_the_way_it_goes_and_keeps_its_feet_on_the_floor() {
         assert!((-0.02..0.06).contains(&lowest), "{clip}: lowest toe {lowest:.3} m");
     }
 }
+
+#[test]
+fn smpl_npz_export_reads_back_to_the_same_joint_positions() {
+    let skel = Skeleton::get();
+    let r = choreo::data::load_motion(&fixture("bandai/dataset-2_walk_normal_013.bvh.gz"), false).unwrap();
+    let p = temp("walk.npz");
+    std::fs::write(&p, export::smpl::write(&Take { motion: &r.motion, mesh: None, scene: None, doc: String::new() })).unwrap();
+    let entries = choreo::npz::read(&std::fs::read(&p).unwrap()).unwrap();
+    for key in ["poses", "trans", "betas", "gender", "mocap_framerate"] {
+        assert!(entries.contains_key(key), "{key}");
+    }
+    let back = choreo::data::load_motion(&p, false).unwrap().motion;
+    assert_eq!(back.len(), r.motion.len());
+    let worst = (0..back.len())
+        .flat_map(|f| {
+            let (a, b) = (r.motion.pose(skel, f).positions, back.pose(skel, f).positions);
+            (0..24).map(move |j| a[j].distance(b[j]))
+        })
+        .fold(0.0, f32::max);
+    assert!(worst < 1e-3, "{:.3} mm", worst * 1e3);
+}
+
+#[test]
+fn an_amass_style_smplh_npz_in_z_up_loads_upright_on_the_floor_at_30_fps() {
+    use choreo::npz::{Array, Entry};
+    // 2 s at 120 fps: SMPL-H width (156), Z up, the pelvis 0.95 m up, a slow turn.
+    let n = 240;
+    let mut poses = vec![0.0f64; n * 156];
+    let mut trans = vec![0.0f64; n * 3];
+    for i in 0..n {
+        let t = i as f64 / 120.0;
+        // Root: stand up in Z-up (+90° about X), turning slowly about the vertical.
+        let q = glam::Quat::from_rotation_z(0.3 * t as f32) * glam::Quat::from_rotation_x(std::f32::consts::FRAC_PI_2);
+        let aa = q.to_scaled_axis();
+        poses[i * 156..i * 156 + 3].copy_from_slice(&[aa.x as f64, aa.y as f64, aa.z as f64]);
+        poses[i * 156 + 4 * 3] = 0.3 * (t * 3.0).sin(); // left knee swings
+        trans[i * 3..i * 3 + 3].copy_from_slice(&[0.1 * t, 0.0, 0.95]);
+    }
+    let bytes = choreo::npz::write(&[
+        ("poses", Entry::Array(Array::new(vec![n, 156], poses))),
+        ("trans", Entry::Array(Array::new(vec![n, 3], trans))),
+        ("mocap_framerate", Entry::Array(Array::new(vec![], vec![120.0]))),
+        ("gender", Entry::Text("female".into())),
+    ]);
+    let p = temp("amass.npz");
+    std::fs::write(&p, bytes).unwrap();
+    let m = choreo::data::load_motion(&p, true).unwrap().motion;
+    assert_eq!(m.fps, 30.0);
+    assert_eq!(m.len(), 60);
+    let skel = Skeleton::get();
+    let pos = m.positions(skel);
+    assert!(pos.iter().all(|p| p[15].y > p[0].y + 0.4), "upright: head above pelvis");
+    let lowest = pos.iter().map(|p| p[10].y.min(p[11].y)).fold(f32::MAX, f32::min);
+    assert!((lowest - skel.rest[10].y).abs() < 1e-4, "set on the floor");
+}
+
+#[test]
+fn a_bad_npz_is_an_error_naming_what_is_missing() {
+    use choreo::npz::{Array, Entry};
+    let p = temp("no_trans.npz");
+    std::fs::write(&p, choreo::npz::write(&[("poses", Entry::Array(Array::new(vec![1, 72], vec![0.0; 72])))])).unwrap();
+    let e = choreo::data::load_motion(&p, false).err().unwrap().to_string();
+    assert!(e.contains("no_trans.npz") && e.contains("trans"), "{e}");
+}

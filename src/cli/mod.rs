@@ -77,7 +77,8 @@ enum Command {
         #[arg(long)]
         seed: Option<u64>,
     },
-    /// Convert one motion clip (BVH, .bvh.gz) to our skeleton and write it (.usda, .bvh).
+    /// Convert one motion clip (BVH, ASF/AMC, AMASS .npz; gzip or not) to our skeleton and
+    /// write it (.usda, .bvh, .npz).
     Convert {
         clip: PathBuf,
         #[arg(short, long)]

@@ -2,6 +2,7 @@
 //! retargeted onto choreo's skeleton (`retarget`, with a joint map per source skeleton in
 //! `maps`).
 
+pub mod amass;
 pub mod asf;
 pub mod bvh;
 pub mod maps;
@@ -25,6 +26,10 @@ impl DataError {
 
 /// A motion file (BVH or ASF/AMC, gzip or not) retargeted onto choreo's skeleton at 30 fps.
 pub fn load_motion(path: &std::path::Path, z_up: bool) -> Result<retarget::Retargeted, DataError> {
+    if path.to_string_lossy().to_ascii_lowercase().ends_with(".npz") {
+        // SMPL pose parameters need no retargeting: same joints, same rest.
+        return Ok(retarget::Retargeted { motion: amass::load(path, z_up)?, bone_error_deg: Vec::new() });
+    }
     let (clip, map) = load_source(path, z_up)?;
     let mut r = retarget::retarget(&clip, map)?;
     r.motion = r.motion.resample(crate::motion::FPS);
