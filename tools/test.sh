@@ -13,5 +13,12 @@ if ! .venv/bin/python -c "import pxr.UsdSkel" 2>/dev/null; then
 fi
 export CHOREO_PYTHON="$PWD/.venv/bin/python"
 
+# Headless Chromium renders the HTML preview in tests (Debian's package; as root, or via sudo).
+if ! command -v chromium >/dev/null; then
+  SUDO=""; [ "$(id -u)" -eq 0 ] || SUDO="sudo"
+  $SUDO apt-get update -qq && $SUDO env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium >/dev/null
+fi
+export CHOREO_CHROMIUM="$(command -v chromium)"
+
 cargo build --release --locked --all-targets
 cargo test --release --locked "$@"

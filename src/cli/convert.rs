@@ -9,8 +9,8 @@ use std::process::ExitCode;
 
 pub fn run(clip: &Path, output: &Path, z_up: bool) -> ExitCode {
     let ext = output.extension().and_then(|e| e.to_str()).unwrap_or("").to_ascii_lowercase();
-    if !matches!(ext.as_str(), "usda" | "bvh" | "npz") {
-        eprintln!("error: `{}`: choreo writes .usda, .bvh and .npz (.html is not built yet)", output.display());
+    if !matches!(ext.as_str(), "usda" | "bvh" | "npz" | "html") {
+        eprintln!("error: `{}`: choreo writes .usda, .bvh, .npz and .html", output.display());
         return ExitCode::from(1);
     }
     let r = match crate::data::load_motion(clip, z_up) {
@@ -24,6 +24,7 @@ pub fn run(clip: &Path, output: &Path, z_up: bool) -> ExitCode {
     let bytes = match ext.as_str() {
         "usda" => export::usd::write(&take).into_bytes(),
         "npz" => export::smpl::write(&take),
+        "html" => export::html::write(&take).into_bytes(),
         _ => export::bvh::write(&take).into_bytes(),
     };
     if let Err(e) = write_atomically(output, &bytes) {

@@ -78,7 +78,7 @@ enum Command {
         seed: Option<u64>,
     },
     /// Convert one motion clip (BVH, ASF/AMC, AMASS .npz; gzip or not) to our skeleton and
-    /// write it (.usda, .bvh, .npz).
+    /// write it (.usda, .bvh, .npz, .html).
     Convert {
         clip: PathBuf,
         #[arg(short, long)]

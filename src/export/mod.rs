@@ -2,6 +2,7 @@
 //! whole file in memory and the caller writes it atomically (temporary file, then rename).
 
 pub mod bvh;
+pub mod html;
 pub mod smpl;
 pub mod usd;
 
