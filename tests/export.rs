@@ -90,7 +90,7 @@ fn the_validator_catches_what_usd_validators_miss() {
 #[test]
 fn bvh_export_reads_back_to_the_same_joint_positions() {
     let skel = Skeleton::get();
-    for clip in ["bandai/dataset-2_walk_normal_013.bvh.gz", "cmu/69_73_30fps.bvh.gz"] {
+    for clip in ["bandai/dataset-2_walk_normal_013.bvh.gz", "cmu/69_73_30fps.bvh.gz", "hdm05/HDM_mm_grabHighR_018_120.amc.gz"] {
         let r = choreo::data::load_motion(&fixture(clip), false).unwrap();
         let take = Take { motion: &r.motion, mesh: None, scene: None, doc: String::new() };
         let text = export::bvh::write(&take);
