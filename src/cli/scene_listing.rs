@@ -50,11 +50,10 @@ pub fn listing(scene: &Scene) -> String {
         if let Some(seat) = surfaces::seat(scene, i, c) {
             notes.push(format!("sit at {:.2} m{}", seat.height, if seat.has_backrest { " (backrest)" } else { "" }));
         }
-        if let Some(top) = surfaces::top_surface(scene, i) {
-            if (0.5..=1.3).contains(&top.height) {
+        if let Some(top) = surfaces::top_surface(scene, i)
+            && (0.5..=1.3).contains(&top.height) {
                 notes.push(format!("lean/put at {:.2} m", top.height));
             }
-        }
         let h = o.aabb.max.y - scene.floor_height;
         if h > 0.2 && o.aabb.min.y - scene.floor_height < 2.0 {
             notes.push(format!("grab {:.1}–{:.1} m", (o.aabb.min.y - scene.floor_height).max(0.0), h.min(2.0)));

@@ -109,11 +109,10 @@ impl Asf {
                         }
                     }
                 },
-                "hierarchy" => {
-                    if t[0] != "begin" && t[0] != "end" {
+                "hierarchy"
+                    if t[0] != "begin" && t[0] != "end" => {
                         hierarchy.push((t[0].to_string(), t[1..].iter().map(|s| s.to_string()).collect()));
                     }
-                }
                 _ => {}
             }
         }

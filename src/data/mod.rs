@@ -49,7 +49,7 @@ pub fn load_source(path: &std::path::Path, z_up: bool) -> Result<(retarget::Sour
         let asf = asf::Asf::parse(&asf_path.display().to_string(), &read::text(&asf_path)?)?;
         // AMC carries no frame rate: HDM05 names it (`_120.amc`), CMU records at 120 fps.
         let stem = path.file_name().map(|n| n.to_string_lossy().to_string()).unwrap_or_default();
-        let fps = stem.split(['_', '.']).filter_map(|t| t.parse::<f32>().ok()).filter(|f| [24.0, 25.0, 30.0, 60.0, 100.0, 120.0].contains(f)).last().unwrap_or(120.0);
+        let fps = stem.split(['_', '.']).filter_map(|t| t.parse::<f32>().ok()).filter(|f| [24.0, 25.0, 30.0, 60.0, 100.0, 120.0].contains(f)).next_back().unwrap_or(120.0);
         let mut clip = asf.clip(&name, &read::text(path)?, fps)?;
         if z_up {
             for f in &mut clip.positions {

@@ -60,12 +60,11 @@ pub fn check_keypoints(kps: &BTreeMap<String, Vec3>, floor: f32, b: &Dimensions)
     // The longest chain from a foot to a hand: ankle, leg, torso, arm, straightened.
     let span = b.ankle_height + b.leg_length + b.torso_length + b.arm_length + SLACK;
     for (j, p) in &hands {
-        if let Some(d) = feet.iter().map(|(_, f)| p.distance(**f)).reduce(f32::min) {
-            if d > span {
+        if let Some(d) = feet.iter().map(|(_, f)| p.distance(**f)).reduce(f32::min)
+            && d > span {
                 v(codes::IMPOSSIBLE_POSE, j, format!("`{j}` is {d:.2} m from the nearest foot"),
                   format!("from foot to hand the body spans at most {span:.2} m; bring the hand closer or move the feet"));
             }
-        }
         if let Some(pel) = pelvis {
             let max = b.torso_length + b.arm_length + SLACK + 0.1;
             let d = p.distance(*pel);

@@ -110,31 +110,28 @@ impl Diagnostic {
         let config = Config::default().with_color(color).with_index_type(IndexType::Byte);
         let name = |span: Span| sources.get(span.source).name.clone();
         let mut out = Vec::new();
-        match &self.primary {
-            Some(primary) => {
-                let range = clamp(sources, primary.span);
-                let mut report = Report::build(kind, (name(primary.span), range.clone()))
-                    .with_config(config)
-                    .with_code(self.code)
-                    .with_message(&self.message)
-                    .with_label(ALabel::new((name(primary.span), range)).with_message(&primary.message));
-                for label in &self.secondary {
-                    report = report.with_label(
-                        ALabel::new((name(label.span), clamp(sources, label.span))).with_message(&label.message),
-                    );
-                }
-                if let Some(help) = &self.help {
-                    report = report.with_help(help);
-                }
-                for note in &self.notes {
-                    report = report.with_note(note);
-                }
-                let cache = ariadne::sources(sources.iter().map(|(_, s)| (s.name.clone(), s.text.clone())));
-                if report.finish().write(cache, &mut out).is_err() {
-                    out.clear();
-                }
+        if let Some(primary) = &self.primary {
+            let range = clamp(sources, primary.span);
+            let mut report = Report::build(kind, (name(primary.span), range.clone()))
+                .with_config(config)
+                .with_code(self.code)
+                .with_message(&self.message)
+                .with_label(ALabel::new((name(primary.span), range)).with_message(&primary.message));
+            for label in &self.secondary {
+                report = report.with_label(
+                    ALabel::new((name(label.span), clamp(sources, label.span))).with_message(&label.message),
+                );
             }
-            None => {}
+            if let Some(help) = &self.help {
+                report = report.with_help(help);
+            }
+            for note in &self.notes {
+                report = report.with_note(note);
+            }
+            let cache = ariadne::sources(sources.iter().map(|(_, s)| (s.name.clone(), s.text.clone())));
+            if report.finish().write(cache, &mut out).is_err() {
+                out.clear();
+            }
         }
         if out.is_empty() {
             let word = match self.severity {

@@ -3,12 +3,14 @@
 
 pub mod actions;
 pub mod ast;
+mod body;
 pub mod checks;
 pub mod compile;
 pub mod diagnostic;
 pub mod eval;
 pub mod names;
 pub mod parse;
+mod run;
 pub mod source;
 pub mod stdlib;
 pub mod value;

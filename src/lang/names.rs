@@ -40,11 +40,10 @@ impl Aliases {
         let mut out = BTreeSet::new();
         let mut todo = vec![word.to_lowercase()];
         while let Some(w) = todo.pop() {
-            if out.insert(w.clone()) {
-                if let Some(ms) = self.map.get(&w) {
+            if out.insert(w.clone())
+                && let Some(ms) = self.map.get(&w) {
                     todo.extend(ms.iter().cloned());
                 }
-            }
         }
         out
     }

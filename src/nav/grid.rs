@@ -134,14 +134,13 @@ impl Grid {
         let mut best: Option<(i32, u32)> = None;
         for di in -r..=r {
             for dj in -r..=r {
-                if let Some(i) = self.index((c.0 + di, c.1 + dj)) {
-                    if self.owner[i] != NO_OWNER {
+                if let Some(i) = self.index((c.0 + di, c.1 + dj))
+                    && self.owner[i] != NO_OWNER {
                         let d = di * di + dj * dj;
                         if best.is_none_or(|b| d < b.0) {
                             best = Some((d, self.owner[i]));
                         }
                     }
-                }
             }
         }
         best.map(|b| b.1 as usize)

@@ -91,11 +91,10 @@ pub fn sample_goals(points: &[Vec3], spacing: f32, end_facing: Option<Vec3>) -> 
             let ahead = point_at(points, (s + 0.5).min(total));
             let behind = point_at(points, (s - 0.5).max(0.0));
             let mut tangent = horizontal(ahead - behind);
-            if k == n {
-                if let Some(f) = end_facing {
+            if k == n
+                && let Some(f) = end_facing {
                     tangent = horizontal(f);
                 }
-            }
             Goal { position, tangent }
         })
         .collect()
