@@ -15,6 +15,8 @@ pub mod export;
 pub mod lang;
 pub mod motion;
 pub mod nav;
+pub mod nets;
 pub mod npz;
 pub mod plan;
 pub mod scene;
+pub mod train;

@@ -2,6 +2,7 @@
 //! reports; nothing here knows how a step works inside.
 
 mod convert;
+mod train_cli;
 mod scene_listing;
 
 use crate::lang::{self, Output};
@@ -92,6 +93,11 @@ enum Command {
         #[command(subcommand)]
         command: DataCommand,
     },
+    /// Train a network; resumes from the checkpoint in --out if there is one.
+    Train {
+        #[command(subcommand)]
+        net: TrainCommand,
+    },
     /// List a scene's objects, categories, sizes and the surfaces actions can use.
     Scene {
         /// Scene OBJ file. Default: the embedded small house.
@@ -113,6 +119,13 @@ enum DataCommand {
         #[arg(default_value = "../shared/mocap")]
         dir: PathBuf,
     },
+    /// Build the WalkNet training cache from the walking clips under DIR.
+    Build {
+        #[arg(default_value = "../shared/mocap")]
+        dir: PathBuf,
+        #[arg(short, long, default_value = "data/walk.safetensors")]
+        output: PathBuf,
+    },
     /// Rebuild the shipped body mesh from the MakeHuman GLB (developers).
     Body {
         #[arg(long, default_value = "../shared/body/makehuman/mh_hm08_game_engine.glb")]
@@ -121,6 +134,30 @@ enum DataCommand {
         map: PathBuf,
         #[arg(short, long, default_value = "assets/body/body.safetensors")]
         output: PathBuf,
+    },
+}
+
+#[derive(Subcommand)]
+enum TrainCommand {
+    /// WalkNet on the walking cache (`choreo data build`).
+    Walknet {
+        #[arg(long, default_value = "data/walk.safetensors")]
+        data: PathBuf,
+        /// Network size: tiny (tests), small (this machine), paper (3 × 512).
+        #[arg(long, default_value = "small")]
+        size: String,
+        /// Train until this step (counting steps done before a resume).
+        #[arg(long, default_value_t = 20000)]
+        steps: u64,
+        #[arg(long, default_value_t = 32)]
+        batch: usize,
+        #[arg(long, default_value_t = 3e-4)]
+        lr: f64,
+        /// Checkpoint folder (weights, Adam moments, state.json, log.csv).
+        #[arg(long, default_value = "checkpoints/walknet")]
+        out: PathBuf,
+        #[arg(long, default_value_t = 250)]
+        checkpoint_every: u64,
     },
 }
 
@@ -179,6 +216,10 @@ pub fn main() -> ExitCode {
             }
             print!("{}", crate::data::report::render(&ok, &errors));
             if errors.is_empty() { ExitCode::SUCCESS } else { ExitCode::from(1) }
+        }
+        Command::Data { command: DataCommand::Build { dir, output } } => train_cli::build(&dir, &output),
+        Command::Train { net: TrainCommand::Walknet { data, size, steps, batch, lr, out, checkpoint_every } } => {
+            train_cli::walknet(&data, &size, steps, batch, lr, &out, checkpoint_every)
         }
         Command::Data { command: DataCommand::Body { glb, map, output } } => {
             let map: std::collections::HashMap<String, String> = match std::fs::read_to_string(&map)

@@ -5,6 +5,7 @@
 pub mod amass;
 pub mod asf;
 pub mod bvh;
+pub mod dataset;
 pub mod maps;
 pub mod read;
 pub mod report;

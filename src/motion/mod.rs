@@ -4,6 +4,7 @@
 
 pub mod canonical;
 pub mod features;
+pub mod mirror;
 
 use crate::body::{Skeleton, WorldPose, JOINTS};
 use glam::{Quat, Vec3};

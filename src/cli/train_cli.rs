@@ -1,0 +1,86 @@
+//! `choreo data build` and `choreo train walknet`: progress bars, logs and checkpoints around
+//! the library's dataset and trainer.
+
+use crate::data::dataset::{self, Dataset};
+use crate::nets::walknet::WalkNetConfig;
+use crate::train::walknet::{Options, Trainer};
+use std::io::Write;
+use std::path::Path;
+use std::process::ExitCode;
+
+pub fn build(dir: &Path, output: &Path) -> ExitCode {
+    let bar = indicatif::ProgressBar::new(0);
+    let result = dataset::build(dir, |i, n| {
+        bar.set_length(n as u64);
+        bar.set_position(i as u64);
+    });
+    bar.finish_and_clear();
+    let (ds, s) = match result {
+        Ok(r) => r,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(1);
+        }
+    };
+    if let Err(e) = ds.save(output) {
+        eprintln!("error: {e}");
+        return ExitCode::from(1);
+    }
+    println!(
+        "{}: {} clips ({} train, {} validation; ×2 mirrored), {:.1} min, {} frames; speed {:.2}–{:.2} m/s; turning {:.0} to {:.0} °/s",
+        output.display(), s.clips, s.train_clips, s.validation_clips, s.minutes, ds.frames.len(), s.speed_range.0, s.speed_range.1, s.turn_range_deg_per_s.0, s.turn_range_deg_per_s.1
+    );
+    ExitCode::SUCCESS
+}
+
+pub fn walknet(data: &Path, size: &str, steps: u64, batch: usize, lr: f64, out: &Path, checkpoint_every: u64) -> ExitCode {
+    let config = match size {
+        "tiny" => WalkNetConfig::TINY,
+        "small" => WalkNetConfig::SMALL,
+        "paper" => WalkNetConfig::PAPER,
+        other => {
+            eprintln!("error: --size is tiny, small or paper, not `{other}`");
+            return ExitCode::from(1);
+        }
+    };
+    let ds = match Dataset::load(data) {
+        Ok(d) => d,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(1);
+        }
+    };
+    let opts = Options { config, steps, batch, lr, dir: out.to_path_buf(), checkpoint_every, validate_every: checkpoint_every, seed: 7 };
+    let run = || -> candle_core::Result<()> {
+        let mut t = Trainer::new(&opts)?;
+        if t.state.step > 0 {
+            eprintln!("resuming {} at step {}", out.display(), t.state.step);
+        }
+        std::fs::create_dir_all(out)?;
+        let mut log = std::fs::OpenOptions::new().create(true).append(true).open(out.join("log.csv"))?;
+        let bar = indicatif::ProgressBar::new(steps);
+        bar.set_style(indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} {per_sec} eta {eta} {msg}").unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()));
+        bar.set_position(t.state.step);
+        let started = std::time::Instant::now();
+        while t.state.step < steps {
+            let (loss, _) = t.step(&ds)?;
+            bar.set_position(t.state.step);
+            bar.set_message(format!("loss {loss:.4}"));
+            if t.state.step % opts.validate_every == 0 || t.state.step == steps {
+                let v = t.validate(&ds)?;
+                writeln!(log, "{},{loss},{v},{:.1}", t.state.step, started.elapsed().as_secs_f64())?;
+                t.checkpoint(out)?;
+                bar.println(format!("step {} train {loss:.4} validation {v:.4}", t.state.step));
+            }
+        }
+        bar.finish();
+        Ok(())
+    };
+    match run() {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(1)
+        }
+    }
+}

@@ -1,0 +1,68 @@
+//! WalkNet (paper §3.4): a BERT-style full-attention encoder that reads the last K frames,
+//! canonicalized to the next goal, and predicts the next K. Input projection 219 → d, learned
+//! positions, pre-norm encoder layers, output projection → 219, on normalized features.
+
+use super::layers::{EncoderLayer, LayerNorm};
+use crate::motion::features::FEATURES;
+use candle_core::{Module, Result, Tensor};
+use candle_nn::{linear, Linear, VarBuilder};
+use serde::{Deserialize, Serialize};
+
+#[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq)]
+pub struct WalkNetConfig {
+    /// K: frames in, frames out.
+    pub frames: usize,
+    pub d_model: usize,
+    pub heads: usize,
+    pub layers: usize,
+    pub ff: usize,
+}
+
+impl WalkNetConfig {
+    /// The paper's: 3 layers, 8 heads, width 512.
+    pub const PAPER: WalkNetConfig = WalkNetConfig { frames: 30, d_model: 512, heads: 8, layers: 3, ff: 1024 };
+    /// What trains on two CPU cores (DESIGN.md: width 256 runs ≈3× faster than 512).
+    pub const SMALL: WalkNetConfig = WalkNetConfig { frames: 30, d_model: 256, heads: 8, layers: 3, ff: 512 };
+    /// For tests.
+    pub const TINY: WalkNetConfig = WalkNetConfig { frames: 30, d_model: 32, heads: 4, layers: 1, ff: 64 };
+
+    /// Multiply–adds of one forward pass over one window, ×2 for FLOPs.
+    pub fn flops(&self) -> u64 {
+        let (k, d, f, l) = (self.frames as u64, self.d_model as u64, self.ff as u64, self.layers as u64);
+        let io = 2 * k * FEATURES as u64 * d * 2;
+        let per_layer = 2 * k * (4 * d * d + 2 * d * f) + 2 * 2 * k * k * d;
+        io + l * per_layer
+    }
+}
+
+pub struct WalkNet {
+    pub config: WalkNetConfig,
+    input: Linear,
+    positions: Tensor,
+    layers: Vec<EncoderLayer>,
+    norm: LayerNorm,
+    output: Linear,
+}
+
+impl WalkNet {
+    pub fn new(config: WalkNetConfig, vb: VarBuilder) -> Result<Self> {
+        let d = config.d_model;
+        Ok(WalkNet {
+            config,
+            input: linear(FEATURES, d, vb.pp("input"))?,
+            positions: vb.get_with_hints((config.frames, d), "positions", candle_nn::Init::Randn { mean: 0.0, stdev: 0.02 })?,
+            layers: (0..config.layers).map(|i| EncoderLayer::new(d, config.heads, config.ff, vb.pp(format!("layer{i}")))).collect::<Result<_>>()?,
+            norm: LayerNorm::new(d, vb.pp("norm"))?,
+            output: linear(d, FEATURES, vb.pp("output"))?,
+        })
+    }
+
+    /// `[batch, K, 219]` normalized frames → the next `[batch, K, 219]`.
+    pub fn forward(&self, x: &Tensor) -> Result<Tensor> {
+        let mut h = self.input.forward(x)?.broadcast_add(&self.positions)?;
+        for l in &self.layers {
+            h = l.forward(&h)?;
+        }
+        self.output.forward(&self.norm.forward(&h)?)
+    }
+}

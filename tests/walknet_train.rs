@@ -1,0 +1,51 @@
+//! WalkNet training on the real walking fixture with a tiny network: the cache builds, one
+//! step reaches every parameter, steps lower the loss, and a checkpointed run resumes where
+//! it stopped.
+
+use choreo::data::dataset;
+use choreo::nets::walknet::WalkNetConfig;
+use choreo::train::walknet::{Options, Trainer};
+use std::path::Path;
+
+fn fixture_dataset() -> dataset::Dataset {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/mocap/bandai");
+    let (ds, summary) = dataset::build(&dir, |_, _| {}).unwrap();
+    assert_eq!(summary.clips, 1);
+    assert_eq!(ds.clips(), 2, "the clip and its mirror");
+    // Each clip ends at the origin facing +Z.
+    for c in 0..ds.clips() {
+        let last = ds.clip(c).last().unwrap();
+        assert!(last[0].abs() < 1e-4 && last[2].abs() < 1e-4);
+    }
+    ds
+}
+
+fn opts(dir: &Path) -> Options {
+    Options { config: WalkNetConfig::TINY, steps: 0, batch: 8, lr: 1e-3, dir: dir.to_path_buf(), checkpoint_every: 5, validate_every: 5, seed: 3 }
+}
+
+#[test]
+fn a_training_step_reaches_every_parameter_and_steps_lower_the_loss() {
+    let mut ds = fixture_dataset();
+    ds.validation = vec![false, true];
+    let dir = std::env::temp_dir().join(format!("choreo-walknet-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let mut t = Trainer::new(&opts(&dir)).unwrap();
+    let before = t.validate(&ds).unwrap();
+    let (_, touched) = t.step(&ds).unwrap();
+    assert_eq!(touched, t.adam.var_count(), "every parameter receives a gradient");
+    for _ in 0..40 {
+        t.step(&ds).unwrap();
+    }
+    let after = t.validate(&ds).unwrap();
+    assert!(after < before * 0.8, "validation loss {before:.4} → {after:.4}");
+
+    // Stop, resume: the state and the weights come back.
+    t.checkpoint(&dir).unwrap();
+    let step = t.state.step;
+    let resumed = Trainer::new(&opts(&dir)).unwrap();
+    assert_eq!(resumed.state.step, step);
+    let mut resumed = resumed;
+    let again = resumed.validate(&ds).unwrap();
+    assert!((again - after).abs() < 1e-6, "{again} vs {after}");
+}
