@@ -10,6 +10,7 @@
 pub mod body;
 pub mod cli;
 pub mod data;
+pub mod engine;
 pub mod eval;
 pub mod export;
 pub mod lang;

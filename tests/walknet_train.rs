@@ -41,7 +41,7 @@ fn a_training_step_reaches_every_parameter_and_steps_lower_the_loss() {
     assert!(after < before * 0.8, "validation loss {before:.4} → {after:.4}");
 
     // Stop, resume: the state and the weights come back.
-    t.checkpoint(&dir).unwrap();
+    t.checkpoint(&dir, &ds).unwrap();
     let step = t.state.step;
     let resumed = Trainer::new(&opts(&dir)).unwrap();
     assert_eq!(resumed.state.step, step);

@@ -69,11 +69,13 @@ pub fn walknet(data: &Path, size: &str, steps: u64, batch: usize, lr: f64, out: 
             if t.state.step % opts.validate_every == 0 || t.state.step == steps {
                 let v = t.validate(&ds)?;
                 writeln!(log, "{},{loss},{v},{:.1}", t.state.step, started.elapsed().as_secs_f64())?;
-                t.checkpoint(out)?;
+                t.checkpoint(out, &ds)?;
                 bar.println(format!("step {} train {loss:.4} validation {v:.4}", t.state.step));
             }
         }
         bar.finish();
+        // Also when there was nothing left to do: the stats and state are always current.
+        t.checkpoint(out, &ds)?;
         Ok(())
     };
     match run() {

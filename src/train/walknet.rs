@@ -153,9 +153,17 @@ impl Trainer {
         Ok(v)
     }
 
-    /// Weights, Adam moments and state, each written to a temporary file and renamed.
-    pub fn checkpoint(&self, dir: &Path) -> Result<()> {
+    /// Weights, normalization statistics, Adam moments and state, each written to a temporary
+    /// file and renamed.
+    pub fn checkpoint(&self, dir: &Path, ds: &Dataset) -> Result<()> {
         std::fs::create_dir_all(dir)?;
+        let stats = std::collections::HashMap::from([
+            ("mean".to_string(), Tensor::from_slice(&ds.mean, FEATURES, &self.device)?),
+            ("std".to_string(), Tensor::from_slice(&ds.std, FEATURES, &self.device)?),
+        ]);
+        let tmp = dir.join("stats.safetensors.tmp");
+        candle_core::safetensors::save(&stats, &tmp)?;
+        std::fs::rename(&tmp, dir.join("stats.safetensors"))?;
         let tmp = dir.join("model.safetensors.tmp");
         self.varmap.save(&tmp)?;
         std::fs::rename(&tmp, dir.join("model.safetensors"))?;

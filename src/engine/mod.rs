@@ -1,0 +1,4 @@
+//! The motion engine: executes a plan. So far: walking along a path's goals with WalkNet
+//! (`walk`), one frame per network call in the goal-centric canonical frame (paper §3.5).
+
+pub mod walk;

@@ -1,0 +1,112 @@
+//! Path following with WalkNet: the last K frames are canonicalized to the current goal
+//! (its position at the origin, its tangent along +Z), the network predicts the next K, the
+//! first is kept (stride 1, as the paper), brought back to the scene, appended; the goal
+//! advances when the body is within the switching radius.
+
+use crate::motion::canonical::Canonical;
+use crate::motion::features::{decode_frame, encode_frame, FEATURES};
+use crate::motion::Motion;
+use crate::nav::Goal;
+use crate::nets::walknet::{WalkNet, WalkNetConfig};
+use candle_core::{DType, Device, Result, Tensor};
+use candle_nn::{VarBuilder, VarMap};
+use std::path::Path;
+
+#[derive(Clone, Copy, Debug)]
+pub struct WalkParams {
+    /// Distance (horizontal, metres) at which the next goal takes over.
+    pub switch_radius: f32,
+    /// Frames allowed per goal before giving up on it (a network that does not converge).
+    pub max_frames_per_goal: usize,
+}
+
+impl Default for WalkParams {
+    fn default() -> Self {
+        WalkParams { switch_radius: 0.5, max_frames_per_goal: 150 }
+    }
+}
+
+pub struct WalkModel {
+    pub net: WalkNet,
+    mean: Vec<f32>,
+    std: Vec<f32>,
+    device: Device,
+}
+
+impl WalkModel {
+    /// From a training checkpoint folder (`model.safetensors`, `stats.safetensors`, `state.json`).
+    pub fn load(dir: &Path) -> Result<WalkModel> {
+        let state: crate::train::walknet::State = serde_json::from_str(&std::fs::read_to_string(dir.join("state.json"))?).map_err(|e| candle_core::Error::Msg(e.to_string()))?;
+        let device = Device::Cpu;
+        let mut varmap = VarMap::new();
+        let net = WalkNet::new(state.config, VarBuilder::from_varmap(&varmap, DType::F32, &device))?;
+        varmap.load(dir.join("model.safetensors"))?;
+        let stats = candle_core::safetensors::load(dir.join("stats.safetensors"), &device)?;
+        Ok(WalkModel { net, mean: stats["mean"].to_vec1()?, std: stats["std"].to_vec1()?, device })
+    }
+
+    /// A model with fresh weights and unit statistics (tests).
+    pub fn untrained(config: WalkNetConfig) -> Result<WalkModel> {
+        let device = Device::Cpu;
+        let varmap = VarMap::new();
+        let net = WalkNet::new(config, VarBuilder::from_varmap(&varmap, DType::F32, &device))?;
+        Ok(WalkModel { net, mean: vec![0.0; FEATURES], std: vec![1.0; FEATURES], device })
+    }
+
+    /// The next frame after the last K frames of `m`, walking toward `goal`.
+    pub fn next_frame(&self, m: &Motion, goal: &Goal) -> Result<(glam::Vec3, [glam::Quat; crate::body::JOINTS])> {
+        let k = self.net.config.frames;
+        let c = Canonical::of_goal(goal.position, goal.tangent);
+        let start = m.len() - k;
+        let window = Motion { fps: m.fps, root: m.root[start..].to_vec(), rotations: m.rotations[start..].to_vec() };
+        let canon = c.apply(&window);
+        let mut data = Vec::with_capacity(k * FEATURES);
+        for i in 0..k {
+            let f = encode_frame(canon.root[i], &canon.rotations[i]);
+            data.extend((0..FEATURES).map(|j| (f[j] - self.mean[j]) / self.std[j]));
+        }
+        let x = Tensor::from_vec(data, (1, k, FEATURES), &self.device)?;
+        let y = self.net.forward(&x)?.get(0)?.get(0)?.to_vec1::<f32>()?;
+        let f: Vec<f32> = (0..FEATURES).map(|j| y[j] * self.std[j] + self.mean[j]).collect();
+        let (root, rot) = decode_frame(&f);
+        let mut one = Motion::new(m.fps);
+        one.push(root, rot);
+        let back = c.invert(&one);
+        Ok((back.root[0], back.rotations[0]))
+    }
+}
+
+/// Walk from a seed (at least K frames, already placed in the scene) through the goals.
+/// Returns the generated frames (without the seed) and how many goals were reached.
+pub fn follow(model: &WalkModel, seed: &Motion, goals: &[Goal], params: WalkParams) -> Result<(Motion, usize)> {
+    let k = model.net.config.frames;
+    if seed.len() < k {
+        return Err(candle_core::Error::Msg(format!("the seed motion has {} frames; WalkNet needs {k}", seed.len())));
+    }
+    let mut m = seed.clone();
+    let mut reached = 0;
+    let mut on_goal = 0;
+    while reached < goals.len() {
+        let g = &goals[reached];
+        let (root, rot) = model.next_frame(&m, g)?;
+        m.push(root, rot);
+        on_goal += 1;
+        if root.with_y(0.0).distance(g.position.with_y(0.0)) < params.switch_radius {
+            reached += 1;
+            on_goal = 0;
+        } else if on_goal >= params.max_frames_per_goal {
+            break;
+        }
+    }
+    let out = Motion { fps: m.fps, root: m.root[seed.len()..].to_vec(), rotations: m.rotations[seed.len()..].to_vec() };
+    Ok((out, reached))
+}
+
+/// Place a seed clip so that its last frame stands at `position` facing `facing`.
+pub fn place_seed(seed: &Motion, position: glam::Vec3, facing: glam::Vec3) -> Motion {
+    let last = seed.len() - 1;
+    let c = Canonical::of_frame(seed, last);
+    let at_origin = c.apply(seed);
+    let target = Canonical::of_goal(position, facing);
+    target.invert(&at_origin)
+}

@@ -1,0 +1,39 @@
+//! The walking engine's mechanics with an untrained tiny WalkNet: seeds are placed where the
+//! path starts, every generated frame is a valid pose, goals are followed in order, and a goal
+//! that is never reached ends the walk instead of looping forever.
+
+use choreo::engine::walk::{follow, place_seed, WalkModel, WalkParams};
+use choreo::nav::Goal;
+use choreo::nets::walknet::WalkNetConfig;
+use glam::Vec3;
+use std::path::Path;
+
+fn seed() -> choreo::motion::Motion {
+    let clip = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/mocap/bandai/dataset-2_walk_normal_013.bvh.gz");
+    let m = choreo::data::load_motion(&clip, false).unwrap().motion;
+    choreo::motion::Motion { fps: m.fps, root: m.root[..30].to_vec(), rotations: m.rotations[..30].to_vec() }
+}
+
+#[test]
+fn a_seed_is_placed_at_the_start_facing_the_path() {
+    let s = place_seed(&seed(), Vec3::new(2.0, 0.0, -1.0), Vec3::X);
+    let last = s.root[29];
+    assert!((last.x - 2.0).abs() < 1e-4 && (last.z + 1.0).abs() < 1e-4);
+    let f = (s.rotations[29][0] * Vec3::Z).with_y(0.0).normalize();
+    assert!(f.dot(Vec3::X) > 0.999, "{f}");
+}
+
+#[test]
+fn following_goals_yields_valid_poses_and_stops_on_a_goal_it_cannot_reach() {
+    let model = WalkModel::untrained(WalkNetConfig::TINY).unwrap();
+    let s = place_seed(&seed(), Vec3::ZERO, Vec3::Z);
+    let goals = [Goal { position: Vec3::new(0.0, 0.0, 1.0), tangent: Vec3::Z }, Goal { position: Vec3::new(0.0, 0.0, 2.0), tangent: Vec3::Z }];
+    let params = WalkParams { switch_radius: 0.5, max_frames_per_goal: 20 };
+    let (m, reached) = follow(&model, &s, &goals, params).unwrap();
+    assert!(reached <= goals.len());
+    assert!(!m.is_empty() && m.len() <= 20 * goals.len(), "{} frames", m.len());
+    for (r, q) in m.root.iter().zip(&m.rotations) {
+        assert!(r.is_finite());
+        assert!(q.iter().all(|q| (q.length() - 1.0).abs() < 1e-4));
+    }
+}
