@@ -42,3 +42,25 @@ fn a_body_inside_furniture_is_counted() {
     let metrics = evaluate(&m, 0.0, None, None, Some(&grid));
     assert_eq!(metrics.penetrating_frames, Some(10), "{}", metrics.table());
 }
+
+#[test]
+fn a_usd_file_choreo_wrote_reads_back_to_the_same_motion() {
+    let m = walk();
+    let take = choreo::export::Take { motion: &m, mesh: Some(choreo::body::mesh::BodyMesh::get()), scene: None, doc: String::new() };
+    let p = std::env::temp_dir().join(format!("choreo-metrics-{}.usda", std::process::id()));
+    std::fs::write(&p, choreo::export::usd::write(&take)).unwrap();
+    let back = choreo::data::usda::load(&p).unwrap();
+    assert_eq!(back.len(), m.len());
+    assert_eq!(back.fps, 30.0);
+    let skel = choreo::body::Skeleton::get();
+    for f in [0, m.len() / 2, m.len() - 1] {
+        let (a, b) = (m.pose(skel, f).positions, back.pose(skel, f).positions);
+        for j in 0..24 {
+            assert!(a[j].distance(b[j]) < 1e-4);
+        }
+    }
+    let std::path::PathBuf { .. } = p.clone();
+    let not_ours = p.with_extension("other.usda");
+    std::fs::write(&not_ours, "#usda 1.0\ndef Xform \"World\" {}\n").unwrap();
+    assert!(choreo::data::usda::load(&not_ours).unwrap_err().to_string().contains("not a choreo USD file"));
+}

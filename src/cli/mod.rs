@@ -88,6 +88,17 @@ enum Command {
         #[arg(long, value_enum, default_value = "y")]
         up: Up,
     },
+    /// Measure a motion file (.usda written by choreo, or any clip `convert` reads): foot
+    /// skate, jitter; with --scene, frames inside geometry.
+    Eval {
+        file: PathBuf,
+        #[arg(long)]
+        scene: Option<PathBuf>,
+        #[arg(long, value_enum)]
+        up: Option<Up>,
+        #[arg(long, value_enum, default_value = "human")]
+        format: Format,
+    },
     /// Motion data: `choreo data report [DIR]` retargets every clip and measures it.
     Data {
         #[command(subcommand)]
@@ -199,6 +210,36 @@ pub fn main() -> ExitCode {
                 common.script.display()
             );
             ExitCode::from(2)
+        }
+        Command::Eval { file, scene, up, format } => {
+            let motion = if file.extension().is_some_and(|e| e == "usda") {
+                crate::data::usda::load(&file)
+            } else {
+                crate::data::load_motion(&file, false).map(|r| r.motion)
+            };
+            let motion = match motion {
+                Ok(m) => m,
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    return ExitCode::from(1);
+                }
+            };
+            let scene = match scene.map(|p| crate::scene::load::load_path(&p, up.map(Into::into))) {
+                Some(Ok(s)) => Some(s),
+                Some(Err(e)) => {
+                    eprintln!("error: {e}");
+                    return ExitCode::from(1);
+                }
+                None => None,
+            };
+            let grid = scene.as_ref().map(|s| crate::nav::Grid::build(s, crate::nav::NavConfig::default()));
+            let floor = scene.as_ref().map_or(0.0, |s| s.floor_height);
+            let m = crate::eval::evaluate(&motion, floor, None, None, grid.as_ref());
+            match format {
+                Format::Json => println!("{}", serde_json::to_string_pretty(&m).unwrap_or_default()),
+                Format::Human => print!("{}", m.table()),
+            }
+            ExitCode::SUCCESS
         }
         Command::Convert { clip, output, up } => convert::run(&clip, &output, matches!(up, Up::Z)),
         Command::Data { command: DataCommand::Report { dir } } => {

@@ -10,6 +10,7 @@ pub mod maps;
 pub mod read;
 pub mod report;
 pub mod retarget;
+pub mod usda;
 
 /// A problem with a data file, always naming the file.
 #[derive(Debug, thiserror::Error)]
