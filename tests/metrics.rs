@@ -59,7 +59,6 @@ fn a_usd_file_choreo_wrote_reads_back_to_the_same_motion() {
             assert!(a[j].distance(b[j]) < 1e-4);
         }
     }
-    let std::path::PathBuf { .. } = p.clone();
     let not_ours = p.with_extension("other.usda");
     std::fs::write(&not_ours, "#usda 1.0\ndef Xform \"World\" {}\n").unwrap();
     assert!(choreo::data::usda::load(&not_ours).unwrap_err().to_string().contains("not a choreo USD file"));

@@ -1,5 +1,20 @@
-//! Commands: `check`, `plan`, `run`, `scene`. Each reads its inputs, calls the library and
-//! reports; nothing here knows how a step works inside.
+//! Commands: `check`, `plan`, `run`, `scene`, `convert`, `eval`, `data`, `train`. Each reads its
+//! inputs, calls the library and reports; nothing here knows how a step works inside.
+
+/// Standard output that tolerates a closed pipe (`choreo plan x | head`): `println!` would
+/// panic there.
+macro_rules! out {
+    ($($t:tt)*) => {{
+        use std::io::Write as _;
+        let _ = write!(std::io::stdout().lock(), $($t)*);
+    }};
+}
+macro_rules! outln {
+    ($($t:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stdout().lock(), $($t)*);
+    }};
+}
 
 mod convert;
 mod train_cli;
@@ -192,7 +207,7 @@ pub fn main() -> ExitCode {
                         return ExitCode::from(1);
                     }
                 }
-                None => println!("{text}"),
+                None => outln!("{text}"),
             }
             ExitCode::SUCCESS
         }
@@ -236,8 +251,8 @@ pub fn main() -> ExitCode {
             let floor = scene.as_ref().map_or(0.0, |s| s.floor_height);
             let m = crate::eval::evaluate(&motion, floor, None, None, grid.as_ref());
             match format {
-                Format::Json => println!("{}", serde_json::to_string_pretty(&m).unwrap_or_default()),
-                Format::Human => print!("{}", m.table()),
+                Format::Json => outln!("{}", serde_json::to_string_pretty(&m).unwrap_or_default()),
+                Format::Human => out!("{}", m.table()),
             }
             ExitCode::SUCCESS
         }
@@ -255,7 +270,7 @@ pub fn main() -> ExitCode {
                     Err(e) => errors.push(e),
                 }
             }
-            print!("{}", crate::data::report::render(&ok, &errors));
+            out!("{}", crate::data::report::render(&ok, &errors));
             if errors.is_empty() { ExitCode::SUCCESS } else { ExitCode::from(1) }
         }
         Command::Data { command: DataCommand::Build { dir, output } } => train_cli::build(&dir, &output),
@@ -302,7 +317,7 @@ fn report(out: &Output, format: Format) {
     match format {
         Format::Json => {
             let v: Vec<_> = out.diagnostics.iter().map(|d| d.to_json(&out.sources)).collect();
-            println!("{}", serde_json::to_string_pretty(&serde_json::json!({ "diagnostics": v })).unwrap_or_default());
+            outln!("{}", serde_json::to_string_pretty(&serde_json::json!({ "diagnostics": v })).unwrap_or_default());
         }
         Format::Human => {
             let color = std::io::stderr().is_terminal();

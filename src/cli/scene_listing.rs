@@ -20,12 +20,12 @@ pub fn run(path: Option<&Path>, up: Option<UpAxis>, map: bool) -> ExitCode {
     for w in &scene.warnings {
         eprintln!("warning: {w}");
     }
-    print!("{}", listing(&scene));
+    out!("{}", listing(&scene));
     let grid = Grid::build(&scene, NavConfig::default());
     let free = grid.free_cells().count() as f32 * grid.config.cell * grid.config.cell;
-    println!("\nwalkable floor: {free:.1} m² for a body {:.2} m wide (grid {:.2} m)", 2.0 * grid.config.body_radius, grid.config.cell);
+    outln!("\nwalkable floor: {free:.1} m² for a body {:.2} m wide (grid {:.2} m)", 2.0 * grid.config.body_radius, grid.config.cell);
     if map {
-        print!("{}", text_map(&scene, &grid));
+        out!("{}", text_map(&scene, &grid));
     }
     ExitCode::SUCCESS
 }

@@ -26,7 +26,7 @@ pub fn build(dir: &Path, output: &Path) -> ExitCode {
         eprintln!("error: {e}");
         return ExitCode::from(1);
     }
-    println!(
+    outln!(
         "{}: {} clips ({} train, {} validation; ×2 mirrored), {:.1} min, {} frames; speed {:.2}–{:.2} m/s; turning {:.0} to {:.0} °/s",
         output.display(), s.clips, s.train_clips, s.validation_clips, s.minutes, ds.frames.len(), s.speed_range.0, s.speed_range.1, s.turn_range_deg_per_s.0, s.turn_range_deg_per_s.1
     );
