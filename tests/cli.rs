@@ -122,3 +122,11 @@ fn a_two_hundred_statement_script_compiles_clean() {
     // order of magnitude on a loaded machine.
     assert!(t.elapsed().as_secs_f64() < 5.0);
 }
+
+#[test]
+fn bench_walknet_reports_time_per_frame_and_flops() {
+    let out = choreo(&["bench", "walknet", "--size", "tiny", "--seconds", "1"]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let s = text(&out.stdout);
+    assert!(s.contains("ms/frame") && s.contains("real-time") && s.contains("MFLOP per call"), "{s}");
+}

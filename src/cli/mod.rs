@@ -16,6 +16,7 @@ macro_rules! outln {
     }};
 }
 
+mod bench;
 mod convert;
 mod train_cli;
 mod scene_listing;
@@ -119,6 +120,11 @@ enum Command {
         #[command(subcommand)]
         command: DataCommand,
     },
+    /// Time the motion engine on this machine.
+    Bench {
+        #[command(subcommand)]
+        what: BenchCommand,
+    },
     /// Train a network; resumes from the checkpoint in --out if there is one.
     Train {
         #[command(subcommand)]
@@ -160,6 +166,20 @@ enum DataCommand {
         map: PathBuf,
         #[arg(short, long, default_value = "assets/body/body.safetensors")]
         output: PathBuf,
+    },
+}
+
+#[derive(Subcommand)]
+enum BenchCommand {
+    /// WalkNet: time per generated frame and real-time factor of a walk.
+    Walknet {
+        /// A training checkpoint folder; without one, random weights of --size.
+        #[arg(long)]
+        checkpoint: Option<PathBuf>,
+        #[arg(long, default_value = "small")]
+        size: String,
+        #[arg(long, default_value_t = 60.0)]
+        seconds: f32,
     },
 }
 
@@ -226,6 +246,7 @@ pub fn main() -> ExitCode {
             );
             ExitCode::from(2)
         }
+        Command::Bench { what: BenchCommand::Walknet { checkpoint, size, seconds } } => bench::walknet(checkpoint.as_deref(), &size, seconds),
         Command::Eval { file, scene, up, format } => {
             let motion = if file.extension().is_some_and(|e| e == "usda") {
                 crate::data::usda::load(&file)
