@@ -37,3 +37,34 @@ fn following_goals_yields_valid_poses_and_stops_on_a_goal_it_cannot_reach() {
         assert!(q.iter().all(|q| (q.length() - 1.0).abs() < 1e-4));
     }
 }
+
+fn tiny_checkpoint() -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("choreo-tiny-walknet-{}", std::process::id()));
+    let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/mocap/bandai");
+    let (ds, _) = choreo::data::dataset::build(&data, |_, _| {}).unwrap();
+    let opts = choreo::train::walknet::Options { config: WalkNetConfig::TINY, steps: 0, batch: 4, lr: 1e-3, dir: dir.clone(), checkpoint_every: 1, validate_every: 1, seed: 1 };
+    let mut t = choreo::train::walknet::Trainer::new(&opts).unwrap();
+    t.step(&ds).unwrap();
+    t.checkpoint(&dir, &ds).unwrap();
+    dir
+}
+
+#[test]
+fn run_refuses_plans_it_cannot_animate_yet_and_writes_nothing() {
+    let bin = env!("CARGO_BIN_EXE_choreo");
+    let ckpt = tiny_checkpoint();
+    let dir = ckpt.parent().unwrap().to_path_buf();
+    let script = dir.join(format!("act-{}.choreo", std::process::id()));
+    std::fs::write(&script, "walk_to shelf\ngrab at 1.4m\n").unwrap();
+    let out = dir.join(format!("act-{}.usda", std::process::id()));
+    let r = std::process::Command::new(bin).args(["run", script.to_str().unwrap(), "--walknet", ckpt.to_str().unwrap(), "-o", out.to_str().unwrap()]).output().unwrap();
+    assert_eq!(r.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&r.stderr).contains("needs TransNet"));
+    assert!(!out.exists());
+    // Weights that are not there.
+    let r = std::process::Command::new(bin).args(["run", script.to_str().unwrap(), "--walknet", "/nonexistent", "-o", out.to_str().unwrap()]).output().unwrap();
+    assert_eq!(r.status.code(), Some(1));
+    assert!(!out.exists());
+    // The engine loads what training wrote.
+    assert!(WalkModel::load(&ckpt).is_ok());
+}

@@ -18,6 +18,7 @@ macro_rules! outln {
 
 mod bench;
 mod convert;
+mod run_cli;
 mod train_cli;
 mod scene_listing;
 
@@ -93,6 +94,10 @@ enum Command {
         /// Random seed; overrides the script's `seed`.
         #[arg(long)]
         seed: Option<u64>,
+        /// WalkNet weights: a training checkpoint folder (default: assets/models/walknet when
+        /// it is shipped).
+        #[arg(long)]
+        walknet: Option<PathBuf>,
     },
     /// Convert one motion clip (BVH, ASF/AMC, AMASS .npz; gzip or not) to our skeleton and
     /// write it (.usda, .bvh, .npz, .html).
@@ -231,20 +236,24 @@ pub fn main() -> ExitCode {
             }
             ExitCode::SUCCESS
         }
-        Command::Run { common, output, seed } => {
+        Command::Run { common, output, seed, walknet } => {
             let out = compile(&common);
             report(&out, common.format);
             let Some(plan) = &out.plan else { return exit(&out) };
             let output = output.unwrap_or_else(|| common.script.with_extension("usda"));
             let seed = seed.unwrap_or(plan.seed);
             eprintln!("compiled: {} (seed {seed})", plan.summary());
-            eprintln!(
-                "error: motion synthesis is not built yet (WalkNet, TransNet and the exporters are still to come), \
-                 so nothing was written to `{}`; `choreo plan {}` prints the action plan the engine will execute",
-                output.display(),
-                common.script.display()
-            );
-            ExitCode::from(2)
+            let weights = walknet.or_else(|| Some(PathBuf::from("assets/models/walknet")).filter(|p| p.join("model.safetensors").exists()));
+            let Some(weights) = weights else {
+                eprintln!(
+                    "error: motion synthesis needs trained WalkNet weights, and none are shipped yet (train with `choreo train walknet`, \
+                     then pass `--walknet checkpoints/walknet`); nothing was written to `{}`; `choreo plan {}` prints the action plan",
+                    output.display(),
+                    common.script.display()
+                );
+                return ExitCode::from(2);
+            };
+            run_cli::run(plan, &weights, &output, out.scene.as_ref())
         }
         Command::Bench { what: BenchCommand::Walknet { checkpoint, size, seconds } } => bench::walknet(checkpoint.as_deref(), &size, seconds),
         Command::Eval { file, scene, up, format } => {

@@ -14,7 +14,12 @@ use glam::{Quat, Vec3};
 pub fn load(path: &std::path::Path, z_up: bool) -> Result<Motion, DataError> {
     let name = path.display().to_string();
     let bytes = std::fs::read(path).map_err(|e| DataError::new(&name, format!("cannot read: {e}")))?;
-    let entries = npz::read(&bytes).map_err(|e| DataError::new(&name, e))?;
+    from_bytes(&name, &bytes, z_up)
+}
+
+pub fn from_bytes(name: &str, bytes: &[u8], z_up: bool) -> Result<Motion, DataError> {
+    let name = name.to_string();
+    let entries = npz::read(bytes).map_err(|e| DataError::new(&name, e))?;
     let array = |key: &str| match entries.get(key) {
         Some(Entry::Array(a)) => Ok(a),
         _ => Err(DataError::new(&name, format!("no `{key}` array (an AMASS/SMPL npz has poses, trans and mocap_framerate)"))),

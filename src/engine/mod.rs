@@ -1,4 +1,5 @@
 //! The motion engine: executes a plan. So far: walking along a path's goals with WalkNet
 //! (`walk`), one frame per network call in the goal-centric canonical frame (paper §3.5).
 
+pub mod run;
 pub mod walk;

@@ -1,0 +1,48 @@
+//! `choreo run`, once the plan is compiled: the engine, then the file.
+
+use super::write_atomically;
+use crate::body::mesh::BodyMesh;
+use crate::engine::run::run as run_plan;
+use crate::engine::walk::{WalkModel, WalkParams};
+use crate::export::{self, Take};
+use crate::plan::Plan;
+use crate::scene::Scene;
+use std::path::Path;
+use std::process::ExitCode;
+
+pub fn run(plan: &Plan, weights: &Path, output: &Path, scene: Option<&Scene>) -> ExitCode {
+    let ext = output.extension().and_then(|e| e.to_str()).unwrap_or("").to_ascii_lowercase();
+    if !matches!(ext.as_str(), "usda" | "bvh" | "npz" | "html") {
+        eprintln!("error: `{}`: choreo writes .usda, .bvh, .npz and .html", output.display());
+        return ExitCode::from(1);
+    }
+    let model = match WalkModel::load(weights) {
+        Ok(m) => m,
+        Err(e) => {
+            eprintln!("error: WalkNet weights in `{}`: {e}", weights.display());
+            return ExitCode::from(1);
+        }
+    };
+    let t = std::time::Instant::now();
+    let motion = match run_plan(plan, &model, WalkParams::default()) {
+        Ok(m) => m,
+        Err(e) => {
+            eprintln!("error: {e}; nothing was written to `{}`", output.display());
+            return ExitCode::from(1);
+        }
+    };
+    let took = t.elapsed().as_secs_f64();
+    let take = Take { motion: &motion, mesh: Some(BodyMesh::get()), scene, doc: format!("choreo run ({})", plan.summary()) };
+    let bytes = match ext.as_str() {
+        "usda" => export::usd::write(&take).into_bytes(),
+        "npz" => export::smpl::write(&take),
+        "html" => export::html::write(&take).into_bytes(),
+        _ => export::bvh::write(&take).into_bytes(),
+    };
+    if let Err(e) = write_atomically(output, &bytes) {
+        eprintln!("error: cannot write `{}`: {e}", output.display());
+        return ExitCode::from(1);
+    }
+    eprintln!("{}: {} frames ({:.1} s) in {took:.1} s (real-time ×{:.1})", output.display(), motion.len(), motion.duration(), motion.duration() as f64 / took.max(1e-9));
+    ExitCode::SUCCESS
+}
