@@ -26,6 +26,14 @@ pub fn seed_walk() -> Motion {
 }
 
 pub fn run(plan: &Plan, model: &WalkModel, params: WalkParams) -> Result<Motion, EngineError> {
+    // Refuse before spending any time on the walks.
+    for step in &plan.steps {
+        match step {
+            Step::Act(a) => return Err(EngineError::NotBuilt { line: a.line, what: format!("`{}`", a.action) }),
+            Step::Wait(w) => return Err(EngineError::NotBuilt { line: w.line, what: "`wait`".into() }),
+            Step::Walk(_) => {}
+        }
+    }
     let start = Vec3::from_array(plan.start.position);
     let facing = Vec3::from_array(plan.start.facing);
     let seed = place_seed(&seed_walk(), start, facing);
