@@ -8,8 +8,7 @@ use std::path::Path;
 use std::process::ExitCode;
 
 pub fn run(clip: &Path, output: &Path, z_up: bool) -> ExitCode {
-    let ext = output.extension().and_then(|e| e.to_str()).unwrap_or("").to_ascii_lowercase();
-    if !matches!(ext.as_str(), "usda" | "bvh" | "npz" | "html") {
+    if !export::writable(output) {
         eprintln!("error: `{}`: choreo writes .usda, .bvh, .npz and .html", output.display());
         return ExitCode::from(1);
     }
@@ -21,12 +20,7 @@ pub fn run(clip: &Path, output: &Path, z_up: bool) -> ExitCode {
         }
     };
     let take = Take { motion: &r.motion, mesh: Some(BodyMesh::get()), scene: None, doc: format!("choreo convert {}", clip.display()) };
-    let bytes = match ext.as_str() {
-        "usda" => export::usd::write(&take).into_bytes(),
-        "npz" => export::smpl::write(&take),
-        "html" => export::html::write(&take).into_bytes(),
-        _ => export::bvh::write(&take).into_bytes(),
-    };
+    let bytes = export::encode(&take, output).expect("checked by `writable`");
     if let Err(e) = write_atomically(output, &bytes) {
         eprintln!("error: cannot write `{}`: {e}", output.display());
         return ExitCode::from(1);

@@ -43,14 +43,13 @@ impl SourceClip {
 }
 
 /// Where our 24 joints are in one source frame (derived joints filled in).
-fn our_points(clip: &SourceClip, idx: &[Option<usize>; JOINTS], tips: &[Option<usize>; 2], frame: &[Vec3], skel: &Skeleton) -> [Vec3; JOINTS] {
+fn our_points(idx: &[Option<usize>; JOINTS], tips: &[Option<usize>; 2], frame: &[Vec3], skel: &Skeleton) -> [Vec3; JOINTS] {
     let mut p = [Vec3::ZERO; JOINTS];
     for j in 0..JOINTS {
         if let Some(i) = idx[j] {
             p[j] = frame[i];
         }
     }
-    let _ = clip;
     if idx[6].is_none() {
         p[6] = (p[3] + p[9]) * 0.5;
     }
@@ -134,7 +133,7 @@ pub fn retarget(clip: &SourceClip, map: &JointMap) -> Result<Retargeted, DataErr
     let rest = skel.rest;
     let rest_frames: [Option<Mat3>; JOINTS] = std::array::from_fn(|j| directions(j, &rest).and_then(|(a, b)| frame_of(a, b)));
     // Root scale: our leg over the source's (first frame; bone lengths do not change).
-    let p0 = our_points(clip, &idx, &tips, &clip.positions[0], skel);
+    let p0 = our_points(&idx, &tips, &clip.positions[0], skel);
     let source_leg = p0[1].distance(p0[4]) + p0[4].distance(p0[7]);
     if !(source_leg > 1e-3) {
         return Err(DataError::new(&clip.name, "the source's legs have no length"));
@@ -146,7 +145,7 @@ pub fn retarget(clip: &SourceClip, map: &JointMap) -> Result<Retargeted, DataErr
     let mut err_n = [0usize; JOINTS];
     let mut prev: Option<[Quat; JOINTS]> = None;
     for frame in &clip.positions {
-        let p = our_points(clip, &idx, &tips, frame, skel);
+        let p = our_points(&idx, &tips, frame, skel);
         let mut world = [Quat::IDENTITY; JOINTS];
         for j in 0..JOINTS {
             let parent = if j == 0 { None } else { Some(PARENTS[j] as usize) };

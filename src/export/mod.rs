@@ -18,3 +18,23 @@ pub struct Take<'a> {
     /// Free text for the file's documentation field (the script, the source clip).
     pub doc: String,
 }
+
+/// The formats choreo writes, by file extension.
+pub const EXTENSIONS: [&str; 4] = ["usda", "bvh", "npz", "html"];
+
+/// The file for an output path's extension (`None` for an extension choreo does not write).
+pub fn encode(take: &Take, path: &std::path::Path) -> Option<Vec<u8>> {
+    let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("").to_ascii_lowercase();
+    Some(match ext.as_str() {
+        "usda" => usd::write(take).into_bytes(),
+        "bvh" => bvh::write(take).into_bytes(),
+        "npz" => smpl::write(take),
+        "html" => html::write(take).into_bytes(),
+        _ => return None,
+    })
+}
+
+/// Whether choreo can write this path (checked before any work is done).
+pub fn writable(path: &std::path::Path) -> bool {
+    path.extension().and_then(|e| e.to_str()).is_some_and(|e| EXTENSIONS.contains(&e.to_ascii_lowercase().as_str()))
+}

@@ -170,7 +170,7 @@ impl<'c, 's> Run<'c, 's> {
                 let ctx = self.ctx();
                 let o = eval::resolve_object(&ctx, &n.value, n.span, self.scene.bounds.center()).map_err(|e| self.from_eval(e))?;
                 let c = self.scene.objects[o].aabb.center();
-                (surfaces::nearest_footprint_point(self.scene, o, c.with_y(self.scene.floor_height) + Vec3::new(0.0, 0.0, 0.0)), Some(o))
+                (surfaces::nearest_footprint_point(self.scene, o, c.with_y(self.scene.floor_height)), Some(o))
             }
         };
         let cell = nav::search::nearest_free(self.grid, pos, if object.is_some() { 1.5 } else { 0.3 }).ok_or_else(|| {
