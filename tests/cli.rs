@@ -130,3 +130,14 @@ fn bench_walknet_reports_time_per_frame_and_flops() {
     let s = text(&out.stdout);
     assert!(s.contains("ms/frame") && s.contains("real-time") && s.contains("MFLOP per call"), "{s}");
 }
+
+#[test]
+fn eval_measures_a_clip_as_a_table_or_json() {
+    let out = choreo(&["eval", "tests/fixtures/mocap/bandai/dataset-2_walk_normal_013.bvh.gz", "--format", "json"]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!(v["foot_skate_vertex"].as_f64().unwrap() < 1.0);
+    let out = choreo(&["eval", "no/such.usda"]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(text(&out.stderr).contains("no/such.usda"));
+}

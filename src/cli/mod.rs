@@ -18,6 +18,7 @@ macro_rules! outln {
 
 mod bench;
 mod convert;
+mod eval_cli;
 mod run_cli;
 mod train_cli;
 mod scene_listing;
@@ -256,36 +257,7 @@ pub fn main() -> ExitCode {
             run_cli::run(plan, &weights, &output, out.scene.as_ref())
         }
         Command::Bench { what: BenchCommand::Walknet { checkpoint, size, seconds } } => bench::walknet(checkpoint.as_deref(), &size, seconds),
-        Command::Eval { file, scene, up, format } => {
-            let motion = if file.extension().is_some_and(|e| e == "usda") {
-                crate::data::usda::load(&file)
-            } else {
-                crate::data::load_motion(&file, false).map(|r| r.motion)
-            };
-            let motion = match motion {
-                Ok(m) => m,
-                Err(e) => {
-                    eprintln!("error: {e}");
-                    return ExitCode::from(1);
-                }
-            };
-            let scene = match scene.map(|p| crate::scene::load::load_path(&p, up.map(Into::into))) {
-                Some(Ok(s)) => Some(s),
-                Some(Err(e)) => {
-                    eprintln!("error: {e}");
-                    return ExitCode::from(1);
-                }
-                None => None,
-            };
-            let grid = scene.as_ref().map(|s| crate::nav::Grid::build(s, crate::nav::NavConfig::default()));
-            let floor = scene.as_ref().map_or(0.0, |s| s.floor_height);
-            let m = crate::eval::evaluate(&motion, floor, None, None, grid.as_ref());
-            match format {
-                Format::Json => outln!("{}", serde_json::to_string_pretty(&m).unwrap_or_default()),
-                Format::Human => out!("{}", m.table()),
-            }
-            ExitCode::SUCCESS
-        }
+        Command::Eval { file, scene, up, format } => eval_cli::run(&file, scene.as_deref(), up.map(Into::into), format == Format::Json),
         Command::Convert { clip, output, up } => convert::run(&clip, &output, matches!(up, Up::Z)),
         Command::Data { command: DataCommand::Report { dir } } => {
             let files = crate::data::report::motion_files(&dir);
