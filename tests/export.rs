@@ -125,7 +125,7 @@ fn convert_writes_usd_and_bvh_and_nothing_on_bad_input() {
     let motion_at = lines.iter().position(|l| l.starts_with("MOTION")).unwrap();
     let cases = [
         ("truncated", lines[..lines.len() - 5].join("\n"), "truncated"),
-        ("channels", { let mut l = lines.clone(); let short = l[motion_at + 5].rsplitn(2, ' ').nth(1).unwrap().to_string(); let mut v: Vec<String> = l.iter().map(|s| s.to_string()).collect(); v[motion_at + 5] = short; l.clear(); v.join("\n") }, "channels"),
+        ("channels", { let mut v: Vec<String> = lines.iter().map(|s| s.to_string()).collect(); v[motion_at + 5] = lines[motion_at + 5].rsplit_once(' ').unwrap().0.to_string(); v.join("\n") }, "channels"),
         ("nan", { let mut v: Vec<String> = lines.iter().map(|s| s.to_string()).collect(); v[motion_at + 4] = v[motion_at + 4].replacen(' ', " nan ", 1); v.join("\n") }, "not a finite number"),
         ("empty", { let mut v: Vec<String> = lines[..motion_at + 3].iter().map(|s| s.to_string()).collect(); v[motion_at + 1] = "Frames: 0".into(); v.join("\n") }, "at least one"),
         ("unknown joints", text.replace("Hips", "Pelvis_Bone").replace("UpperLeg_L", "Thigh_Left"), "no joint map fits"),
