@@ -18,7 +18,8 @@ fn main() {
     goals.extend((1..=4).map(|i| Goal { position: Vec3::new(-(i as f32), 0.0, 5.0), tangent: -Vec3::X }));
     let t = std::time::Instant::now();
     let radius: f32 = std::env::var("SWITCH").ok().and_then(|v| v.parse().ok()).unwrap_or(0.5);
-    let (w, reached) = follow(&model, &s, &goals, WalkParams { switch_radius: radius, ..WalkParams::default() }).unwrap();
+    let blend: f32 = std::env::var("BLEND").ok().and_then(|v| v.parse().ok()).unwrap_or(0.0);
+    let (w, reached) = follow(&model, &s, &goals, WalkParams { switch_radius: radius, blend, ..WalkParams::default() }).unwrap();
     let per = t.elapsed().as_secs_f64() / w.len().max(1) as f64;
     let skel = choreo::body::Skeleton::get();
     let toe: Vec<Vec3> = w.positions(skel).iter().map(|p| p[11]).collect();

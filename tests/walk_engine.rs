@@ -28,7 +28,7 @@ fn following_goals_yields_valid_poses_and_stops_on_a_goal_it_cannot_reach() {
     let model = WalkModel::untrained(WalkNetConfig::TINY).unwrap();
     let s = place_seed(&seed(), Vec3::ZERO, Vec3::Z);
     let goals = [Goal { position: Vec3::new(0.0, 0.0, 1.0), tangent: Vec3::Z }, Goal { position: Vec3::new(0.0, 0.0, 2.0), tangent: Vec3::Z }];
-    let params = WalkParams { switch_radius: 0.5, max_frames_per_goal: 20 };
+    let params = WalkParams { switch_radius: 0.5, max_frames_per_goal: 20, blend: 0.0 };
     let (m, reached) = follow(&model, &s, &goals, params).unwrap();
     assert!(reached <= goals.len());
     assert!(!m.is_empty() && m.len() <= 20 * goals.len(), "{} frames", m.len());
@@ -42,10 +42,10 @@ fn tiny_checkpoint() -> std::path::PathBuf {
     let dir = std::env::temp_dir().join(format!("choreo-tiny-walknet-{}", std::process::id()));
     let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/mocap/bandai");
     let (ds, _) = choreo::data::dataset::build(&data, |_, _| {}).unwrap();
-    let opts = choreo::train::walknet::Options { config: WalkNetConfig::TINY, steps: 0, batch: 4, lr: 1e-3, dir: dir.clone(), checkpoint_every: 1, validate_every: 1, seed: 1 };
-    let mut t = choreo::train::walknet::Trainer::new(&opts).unwrap();
+    let opts = choreo::train::walknet::Options { config: WalkNetConfig::TINY, steps: 0, batch: 4, lr: 1e-3, dir: dir.clone(), checkpoint_every: 1, validate_every: 1, seed: 1, input_noise: 0.0 };
+    let mut t = choreo::train::walknet::Trainer::new(&opts, &ds).unwrap();
     t.step(&ds).unwrap();
-    t.checkpoint(&dir, &ds).unwrap();
+    t.checkpoint(&dir).unwrap();
     dir
 }
 

@@ -21,7 +21,7 @@ fn fixture_dataset() -> dataset::Dataset {
 }
 
 fn opts(dir: &Path) -> Options {
-    Options { config: WalkNetConfig::TINY, steps: 0, batch: 8, lr: 1e-3, dir: dir.to_path_buf(), checkpoint_every: 5, validate_every: 5, seed: 3 }
+    Options { config: WalkNetConfig::TINY, steps: 0, batch: 8, lr: 1e-3, dir: dir.to_path_buf(), checkpoint_every: 5, validate_every: 5, seed: 3, input_noise: 0.0 }
 }
 
 #[test]
@@ -30,7 +30,7 @@ fn a_training_step_reaches_every_parameter_and_steps_lower_the_loss() {
     ds.validation = vec![false, true];
     let dir = std::env::temp_dir().join(format!("choreo-walknet-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
-    let mut t = Trainer::new(&opts(&dir)).unwrap();
+    let mut t = Trainer::new(&opts(&dir), &ds).unwrap();
     let before = t.validate(&ds).unwrap();
     let (_, touched) = t.step(&ds).unwrap();
     assert_eq!(touched, t.adam.var_count(), "every parameter receives a gradient");
@@ -41,9 +41,9 @@ fn a_training_step_reaches_every_parameter_and_steps_lower_the_loss() {
     assert!(after < before * 0.8, "validation loss {before:.4} → {after:.4}");
 
     // Stop, resume: the state and the weights come back.
-    t.checkpoint(&dir, &ds).unwrap();
+    t.checkpoint(&dir).unwrap();
     let step = t.state.step;
-    let resumed = Trainer::new(&opts(&dir)).unwrap();
+    let resumed = Trainer::new(&opts(&dir), &ds).unwrap();
     assert_eq!(resumed.state.step, step);
     let mut resumed = resumed;
     let again = resumed.validate(&ds).unwrap();

@@ -210,6 +210,9 @@ enum TrainCommand {
         out: PathBuf,
         #[arg(long, default_value_t = 250)]
         checkpoint_every: u64,
+        /// Gaussian noise (in standard deviations of each feature) added to the input frames.
+        #[arg(long, default_value_t = 0.02)]
+        input_noise: f32,
     },
 }
 
@@ -276,8 +279,8 @@ pub fn main() -> ExitCode {
             if errors.is_empty() { ExitCode::SUCCESS } else { ExitCode::from(1) }
         }
         Command::Data { command: DataCommand::Build { dir, output } } => train_cli::build(&dir, &output),
-        Command::Train { net: TrainCommand::Walknet { data, size, steps, batch, lr, out, checkpoint_every } } => {
-            train_cli::walknet(&data, &size, steps, batch, lr, &out, checkpoint_every)
+        Command::Train { net: TrainCommand::Walknet { data, size, steps, batch, lr, out, checkpoint_every, input_noise } } => {
+            train_cli::walknet(&data, &size, steps, batch, lr, &out, checkpoint_every, input_noise)
         }
         Command::Data { command: DataCommand::Body { glb, map, output } } => {
             let map: std::collections::HashMap<String, String> = match std::fs::read_to_string(&map)

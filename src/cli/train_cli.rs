@@ -33,7 +33,7 @@ pub fn build(dir: &Path, output: &Path) -> ExitCode {
     ExitCode::SUCCESS
 }
 
-pub fn walknet(data: &Path, size: &str, steps: u64, batch: usize, lr: f64, out: &Path, checkpoint_every: u64) -> ExitCode {
+pub fn walknet(data: &Path, size: &str, steps: u64, batch: usize, lr: f64, out: &Path, checkpoint_every: u64, input_noise: f32) -> ExitCode {
     let config = match size {
         "tiny" => WalkNetConfig::TINY,
         "small" => WalkNetConfig::SMALL,
@@ -50,9 +50,9 @@ pub fn walknet(data: &Path, size: &str, steps: u64, batch: usize, lr: f64, out: 
             return ExitCode::from(1);
         }
     };
-    let opts = Options { config, steps, batch, lr, dir: out.to_path_buf(), checkpoint_every, validate_every: checkpoint_every, seed: 7 };
+    let opts = Options { config, steps, batch, lr, dir: out.to_path_buf(), checkpoint_every, validate_every: checkpoint_every, seed: 7, input_noise };
     let run = || -> candle_core::Result<()> {
-        let mut t = Trainer::new(&opts)?;
+        let mut t = Trainer::new(&opts, &ds)?;
         if t.state.step > 0 {
             eprintln!("resuming {} at step {}", out.display(), t.state.step);
         }
@@ -69,13 +69,13 @@ pub fn walknet(data: &Path, size: &str, steps: u64, batch: usize, lr: f64, out: 
             if t.state.step % opts.validate_every == 0 || t.state.step == steps {
                 let v = t.validate(&ds)?;
                 writeln!(log, "{},{loss},{v},{:.1}", t.state.step, started.elapsed().as_secs_f64())?;
-                t.checkpoint(out, &ds)?;
+                t.checkpoint(out)?;
                 bar.println(format!("step {} train {loss:.4} validation {v:.4}", t.state.step));
             }
         }
         bar.finish();
         // Also when there was nothing left to do: the stats and state are always current.
-        t.checkpoint(out, &ds)?;
+        t.checkpoint(out)?;
         Ok(())
     };
     match run() {

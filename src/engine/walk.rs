@@ -2,6 +2,12 @@
 //! (its position at the origin, its tangent along +Z), the network predicts the next K, the
 //! first is kept (stride 1, as the paper), brought back to the scene, appended; the goal
 //! advances when the body is within the switching radius.
+//!
+//! Stride 1 throws away K − 1 of every K predicted frames, yet each of them is a forecast of a
+//! frame that a later call predicts again. With `blend` > 0 the kept frame is the weighted
+//! mean, in scene space, of every forecast made of it (weight e^(−h/blend) for a forecast h
+//! frames ahead). Each call's small independent error then averages out instead of showing up
+//! as frame-to-frame jitter and sliding feet.
 
 use crate::motion::canonical::Canonical;
 use crate::motion::features::{decode_frame, encode_frame, FEATURES};
@@ -18,11 +24,14 @@ pub struct WalkParams {
     pub switch_radius: f32,
     /// Frames allowed per goal before giving up on it (a network that does not converge).
     pub max_frames_per_goal: usize,
+    /// Time constant, in frames of forecast horizon, of the blend of overlapping forecasts
+    /// (module doc); 0 keeps each call's first frame only.
+    pub blend: f32,
 }
 
 impl Default for WalkParams {
     fn default() -> Self {
-        WalkParams { switch_radius: 0.5, max_frames_per_goal: 150 }
+        WalkParams { switch_radius: 0.5, max_frames_per_goal: 150, blend: 0.0 }
     }
 }
 
@@ -55,6 +64,13 @@ impl WalkModel {
 
     /// The next frame after the last K frames of `m`, walking toward `goal`.
     pub fn next_frame(&self, m: &Motion, goal: &Goal) -> Result<(glam::Vec3, [glam::Quat; crate::body::JOINTS])> {
+        let f = self.forecast(m, goal)?;
+        Ok(decode_frame(&f[0]))
+    }
+
+    /// The K frames after the last K frames of `m`, walking toward `goal`, as scene-space
+    /// features (rotation matrices not yet re-orthonormalized).
+    pub fn forecast(&self, m: &Motion, goal: &Goal) -> Result<Vec<[f32; FEATURES]>> {
         let k = self.net.config.frames;
         let c = Canonical::of_goal(goal.position, goal.tangent);
         let start = m.len() - k;
@@ -66,13 +82,17 @@ impl WalkModel {
             data.extend((0..FEATURES).map(|j| (f[j] - self.mean[j]) / self.std[j]));
         }
         let x = Tensor::from_vec(data, (1, k, FEATURES), &self.device)?;
-        let y = self.net.forward(&x)?.get(0)?.get(0)?.to_vec1::<f32>()?;
-        let f: Vec<f32> = (0..FEATURES).map(|j| y[j] * self.std[j] + self.mean[j]).collect();
-        let (root, rot) = decode_frame(&f);
-        let mut one = Motion::new(m.fps);
-        one.push(root, rot);
-        let back = c.invert(&one);
-        Ok((back.root[0], back.rotations[0]))
+        let y = self.net.forward(&x)?.get(0)?.to_vec2::<f32>()?;
+        Ok(y.iter()
+            .map(|row| {
+                let mut f = [0.0; FEATURES];
+                for j in 0..FEATURES {
+                    f[j] = row[j] * self.std[j] + self.mean[j];
+                }
+                c.invert_features(&mut f);
+                f
+            })
+            .collect())
     }
 }
 
@@ -86,9 +106,25 @@ pub fn follow(model: &WalkModel, seed: &Motion, goals: &[Goal], params: WalkPara
     let mut m = seed.clone();
     let mut reached = 0;
     let mut on_goal = 0;
+    // Weighted sums of the forecasts of each coming frame, and their total weights.
+    let mut sums = vec![[0.0f32; FEATURES]; k];
+    let mut weights = vec![0.0f32; k];
     while reached < goals.len() {
         let g = &goals[reached];
-        let (root, rot) = model.next_frame(&m, g)?;
+        let forecast = model.forecast(&m, g)?;
+        for (h, f) in forecast.iter().enumerate() {
+            let w = if params.blend > 0.0 { (-(h as f32) / params.blend).exp() } else if h == 0 { 1.0 } else { 0.0 };
+            for j in 0..FEATURES {
+                sums[h][j] += w * f[j];
+            }
+            weights[h] += w;
+        }
+        let mean: Vec<f32> = sums[0].iter().map(|v| v / weights[0]).collect();
+        sums.remove(0);
+        sums.push([0.0; FEATURES]);
+        weights.remove(0);
+        weights.push(0.0);
+        let (root, rot) = decode_frame(&mean);
         m.push(root, rot);
         on_goal += 1;
         if root.with_y(0.0).distance(g.position.with_y(0.0)) < params.switch_radius {

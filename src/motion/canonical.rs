@@ -44,6 +44,24 @@ impl Canonical {
         out
     }
 
+    /// `C⁻¹` on one frame's features (root translation and the root's rotation matrix,
+    /// row-major; see `features`), without decoding them to rotations first.
+    pub fn invert_features(&self, f: &mut [f32; super::features::FEATURES]) {
+        let r = self.rotation * glam::Vec3::new(f[0], f[1], f[2]) + self.translation;
+        f[..3].copy_from_slice(&r.to_array());
+        let m = glam::Mat3::from_cols(
+            glam::Vec3::new(f[3], f[6], f[9]),
+            glam::Vec3::new(f[4], f[7], f[10]),
+            glam::Vec3::new(f[5], f[8], f[11]),
+        );
+        let turned = glam::Mat3::from_quat(self.rotation) * m;
+        for r in 0..3 {
+            for c in 0..3 {
+                f[3 + r * 3 + c] = turned.col(c)[r];
+            }
+        }
+    }
+
     /// `C⁻¹`: back to the scene.
     pub fn invert(&self, m: &Motion) -> Motion {
         let mut out = m.clone();
@@ -82,6 +100,21 @@ mod tests {
             for j in 0..JOINTS {
                 assert!(back.rotations[i][j].dot(m.rotations[i][j]).abs() > 1.0 - 1e-6);
             }
+        }
+    }
+
+    #[test]
+    fn inverting_features_is_inverting_the_frame() {
+        use crate::motion::features::{decode_frame, encode_frame};
+        let m = walk();
+        let c = Canonical::of_frame(&m, 20);
+        let canon = c.apply(&m);
+        let mut f = encode_frame(canon.root[7], &canon.rotations[7]);
+        c.invert_features(&mut f);
+        let (root, rot) = decode_frame(&f);
+        assert!(root.distance(m.root[7]) < 1e-5);
+        for j in 0..JOINTS {
+            assert!(rot[j].dot(m.rotations[7][j]).abs() > 1.0 - 1e-6, "joint {j}");
         }
     }
 

@@ -1,6 +1,7 @@
 //! WalkNet (paper §3.4): a BERT-style full-attention encoder that reads the last K frames,
 //! canonicalized to the next goal, and predicts the next K. Input projection 219 → d, learned
-//! positions, pre-norm encoder layers, output projection → 219, on normalized features.
+//! positions, pre-norm encoder layers, output projection → 219, on normalized features; the
+//! output is added to the last input frame (`residual`).
 
 use super::layers::{EncoderLayer, LayerNorm};
 use crate::motion::features::FEATURES;
@@ -16,15 +17,21 @@ pub struct WalkNetConfig {
     pub heads: usize,
     pub layers: usize,
     pub ff: usize,
+    /// Predict each output frame as a change from the last input frame. In absolute terms the
+    /// root's canonical position spans metres, and a small relative error per call is
+    /// centimetres of root shaking from one frame to the next; as a change from the last frame,
+    /// the same error is a fraction of one step.
+    #[serde(default)]
+    pub residual: bool,
 }
 
 impl WalkNetConfig {
     /// The paper's: 3 layers, 8 heads, width 512.
-    pub const PAPER: WalkNetConfig = WalkNetConfig { frames: 30, d_model: 512, heads: 8, layers: 3, ff: 1024 };
+    pub const PAPER: WalkNetConfig = WalkNetConfig { frames: 30, d_model: 512, heads: 8, layers: 3, ff: 1024, residual: true };
     /// What trains on two CPU cores (DESIGN.md: width 256 runs ≈3× faster than 512).
-    pub const SMALL: WalkNetConfig = WalkNetConfig { frames: 30, d_model: 256, heads: 8, layers: 3, ff: 512 };
+    pub const SMALL: WalkNetConfig = WalkNetConfig { frames: 30, d_model: 256, heads: 8, layers: 3, ff: 512, residual: true };
     /// For tests.
-    pub const TINY: WalkNetConfig = WalkNetConfig { frames: 30, d_model: 32, heads: 4, layers: 1, ff: 64 };
+    pub const TINY: WalkNetConfig = WalkNetConfig { frames: 30, d_model: 32, heads: 4, layers: 1, ff: 64, residual: true };
 
     /// Multiply–adds of one forward pass over one window, ×2 for FLOPs.
     pub fn flops(&self) -> u64 {
@@ -63,6 +70,12 @@ impl WalkNet {
         for l in &self.layers {
             h = l.forward(&h)?;
         }
-        self.output.forward(&self.norm.forward(&h)?)
+        let y = self.output.forward(&self.norm.forward(&h)?)?;
+        if self.config.residual {
+            let last = x.narrow(1, self.config.frames - 1, 1)?;
+            y.broadcast_add(&last)
+        } else {
+            Ok(y)
+        }
     }
 }

@@ -1,9 +1,18 @@
 //! Training WalkNet on the walking cache: random 2K-frame windows of training clips (the first
 //! K in, the next K out), L2 on normalized features, Adam; validation on fixed windows of the
 //! validation clips; a checkpoint (weights, Adam moments, state) every so many steps.
+//!
+//! Each window is canonicalized to a *goal frame* a little after its input half (paper eq. 1
+//! uses the clip's last frame). At run time the goal is the next path point, 0.5–1.5 m ahead
+//! when it takes over; canonicalizing only to the clip's end would show the network goals no
+//! closer than the K output frames (≈ 1.3 m), and never the goals the engine actually gives it.
+//! The input half also gets a little Gaussian noise, so that the network learns to pull its
+//! own slightly-off frames back onto the data rather than compound them.
 
 use crate::data::dataset::Dataset;
-use crate::motion::features::FEATURES;
+use crate::motion::canonical::Canonical;
+use crate::motion::features::{decode, decode_frame, encode, FEATURES};
+use crate::motion::Motion;
 use crate::nets::adam::Adam;
 use crate::nets::walknet::{WalkNet, WalkNetConfig};
 use candle_core::{DType, Device, Result, Tensor};
@@ -21,7 +30,13 @@ pub struct Options {
     pub checkpoint_every: u64,
     pub validate_every: u64,
     pub seed: u64,
+    /// Standard deviation of the noise added to the (normalized) input frames.
+    pub input_noise: f32,
 }
+
+/// Frames after the last input frame that a training goal may lie: 10–60, i.e. ≈ 0.4–2.6 m
+/// ahead at walking speed.
+const GOAL_AHEAD: (usize, usize) = (10, 60);
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct State {
@@ -32,6 +47,13 @@ pub struct State {
     pub train_loss: f32,
     pub val_loss: Option<f32>,
     pub best_val_loss: Option<f32>,
+    /// How windows are canonicalized: "clip-end" (paper) or "goal-ahead" (see the module doc).
+    #[serde(default = "clip_end")]
+    pub goals: String,
+}
+
+fn clip_end() -> String {
+    "clip-end".into()
 }
 
 pub struct Trainer {
@@ -41,6 +63,12 @@ pub struct Trainer {
     pub state: State,
     rng: u64,
     device: Device,
+    input_noise: f32,
+    /// Normalization of the features, measured on goal-canonicalized training windows when a
+    /// run starts (the cache's own statistics are of clips canonicalized to their end, whose
+    /// root positions span the whole clip), then kept in the checkpoint.
+    pub mean: Vec<f32>,
+    pub std: Vec<f32>,
 }
 
 fn next(rng: &mut u64) -> u64 {
@@ -52,14 +80,15 @@ fn next(rng: &mut u64) -> u64 {
 
 impl Trainer {
     /// A fresh model, or the checkpoint in `opts.dir` if one is there with the same config.
-    pub fn new(opts: &Options) -> Result<Trainer> {
+    pub fn new(opts: &Options, ds: &Dataset) -> Result<Trainer> {
         let device = Device::Cpu;
         let mut varmap = VarMap::new();
         let net = WalkNet::new(opts.config, VarBuilder::from_varmap(&varmap, DType::F32, &device))?;
         let vars: Vec<_> = varmap.data().lock().unwrap().iter().map(|(k, v)| (k.clone(), v.clone())).collect();
         let mut adam = Adam::new(vars, opts.lr)?;
-        let mut state = State { step: 0, config: opts.config, lr: opts.lr, batch: opts.batch, train_loss: f32::NAN, val_loss: None, best_val_loss: None };
+        let mut state = State { step: 0, config: opts.config, lr: opts.lr, batch: opts.batch, train_loss: f32::NAN, val_loss: None, best_val_loss: None, goals: "goal-ahead".into() };
         let state_path = opts.dir.join("state.json");
+        let mut stats = None;
         if let Ok(text) = std::fs::read_to_string(&state_path) {
             let saved: State = serde_json::from_str(&text).map_err(|e| candle_core::Error::Msg(format!("{}: {e}", state_path.display())))?;
             if saved.config != opts.config {
@@ -68,19 +97,87 @@ impl Trainer {
             varmap.load(opts.dir.join("model.safetensors"))?;
             let moments = candle_core::safetensors::load(opts.dir.join("adam.safetensors"), &device)?;
             adam.load_state(&moments, saved.step);
+            stats = Some(candle_core::safetensors::load(opts.dir.join("stats.safetensors"), &device)?);
             state = State { lr: opts.lr, batch: opts.batch, ..saved };
-        }
-        adam.lr = opts.lr;
-        Ok(Trainer { net, varmap, adam, rng: opts.seed.max(1) ^ (state.step.wrapping_mul(0x9E37_79B9_7F4A_7C15)).max(1), state, device })
-    }
-
-    fn window(&self, ds: &Dataset, clip: usize, start: usize, out: &mut Vec<f32>) {
-        let frames = ds.clip(clip);
-        for f in &frames[start..start + 2 * self.state.config.frames] {
-            for k in 0..FEATURES {
-                out.push((f[k] - ds.mean[k]) / ds.std[k]);
+            if state.goals != "goal-ahead" {
+                // Validation changes meaning with the goals; the old best is not comparable.
+                state.goals = "goal-ahead".into();
+                state.best_val_loss = None;
             }
         }
+        adam.lr = opts.lr;
+        let rng = opts.seed.max(1) ^ (state.step.wrapping_mul(0x9E37_79B9_7F4A_7C15)).max(1);
+        let mut t = Trainer { net, varmap, adam, rng, state, device, input_noise: opts.input_noise, mean: vec![0.0; FEATURES], std: vec![1.0; FEATURES] };
+        match stats {
+            Some(s) => {
+                t.mean = s["mean"].to_vec1()?;
+                t.std = s["std"].to_vec1()?;
+            }
+            None => t.measure_statistics(ds),
+        }
+        Ok(t)
+    }
+
+    /// Mean and standard deviation of every feature over 2,000 random training windows,
+    /// sampled as training samples them. The rng is restored afterwards, so a run's batches do
+    /// not depend on whether it measured.
+    fn measure_statistics(&mut self, ds: &Dataset) {
+        let saved = self.rng;
+        let k = self.state.config.frames;
+        let train: Vec<usize> = (0..ds.clips()).filter(|&c| !ds.validation[c] && ds.clip(c).len() > 2 * k).collect();
+        if train.is_empty() {
+            return;
+        }
+        let (mut sum, mut sq, mut n) = (vec![0.0f64; FEATURES], vec![0.0f64; FEATURES], 0.0f64);
+        for _ in 0..2000 {
+            let c = train[(next(&mut self.rng) % train.len() as u64) as usize];
+            let len = ds.clip(c).len();
+            let start = (next(&mut self.rng) % (len - 2 * k) as u64) as usize;
+            let goal = self.goal_for(start, len);
+            for f in self.canonical_window(ds, c, start, goal) {
+                for j in 0..FEATURES {
+                    sum[j] += f[j] as f64;
+                    sq[j] += (f[j] as f64).powi(2);
+                }
+                n += 1.0;
+            }
+        }
+        self.mean = sum.iter().map(|s| (s / n) as f32).collect();
+        self.std = sq.iter().zip(&sum).map(|(q, s)| ((q / n - (s / n).powi(2)).max(0.0).sqrt() as f32).max(1e-3)).collect();
+        self.rng = saved;
+    }
+
+    /// The normalized 2K frames from `start`, canonicalized so that frame `goal` of the clip
+    /// stands at the origin facing +Z.
+    fn window(&self, ds: &Dataset, clip: usize, start: usize, goal: usize, out: &mut Vec<f32>) {
+        for f in self.canonical_window(ds, clip, start, goal) {
+            for k in 0..FEATURES {
+                out.push((f[k] - self.mean[k]) / self.std[k]);
+            }
+        }
+    }
+
+    fn canonical_window(&self, ds: &Dataset, clip: usize, start: usize, goal: usize) -> Vec<[f32; FEATURES]> {
+        let frames = ds.clip(clip);
+        let motion = decode(&frames[start..start + 2 * self.state.config.frames], 30.0);
+        let (root, rot) = decode_frame(&frames[goal]);
+        let at_goal = Motion { fps: 30.0, root: vec![root], rotations: vec![rot] };
+        encode(&Canonical::of_frame(&at_goal, 0).apply(&motion))
+    }
+
+    /// A goal frame for the window at `start` of a clip of `len` frames: uniform over
+    /// [`GOAL_AHEAD`] past the input half, clipped to the clip's last frame.
+    fn goal_for(&mut self, start: usize, len: usize) -> usize {
+        let input_end = start + self.state.config.frames - 1;
+        let ahead = GOAL_AHEAD.0 + (next(&mut self.rng) % (GOAL_AHEAD.1 - GOAL_AHEAD.0 + 1) as u64) as usize;
+        (input_end + ahead).min(len - 1)
+    }
+
+    fn gaussian(&mut self) -> f32 {
+        // Box–Muller from two uniforms in (0, 1].
+        let u = |r: &mut u64| ((next(r) >> 11) as f64 + 1.0) / (1u64 << 53) as f64;
+        let (a, b) = (u(&mut self.rng), u(&mut self.rng));
+        ((-2.0 * a.ln()).sqrt() * (std::f64::consts::TAU * b).cos()) as f32
     }
 
     /// A batch of random training windows: (input, target), each `[batch, K, 219]`.
@@ -95,14 +192,20 @@ impl Trainer {
             for &c in &train {
                 let n = ds.clip(c).len() - 2 * k;
                 if w < n {
-                    self.window(ds, c, w, &mut data);
+                    let goal = self.goal_for(w, ds.clip(c).len());
+                    self.window(ds, c, w, goal, &mut data);
                     break;
                 }
                 w -= n;
             }
         }
         let t = Tensor::from_vec(data, (batch, 2 * k, FEATURES), &self.device)?;
-        Ok((t.narrow(1, 0, k)?, t.narrow(1, k, k)?))
+        let mut input = t.narrow(1, 0, k)?;
+        if self.input_noise > 0.0 {
+            let noise: Vec<f32> = (0..batch * k * FEATURES).map(|_| self.gaussian() * self.input_noise).collect();
+            input = (input + Tensor::from_vec(noise, (batch, k, FEATURES), &self.device)?)?;
+        }
+        Ok((input, t.narrow(1, k, k)?))
     }
 
     pub fn loss(&self, input: &Tensor, target: &Tensor) -> Result<Tensor> {
@@ -120,7 +223,8 @@ impl Trainer {
         Ok((l, touched))
     }
 
-    /// Mean loss over fixed windows of the validation clips (one every K frames).
+    /// Mean loss over fixed windows of the validation clips (one every K frames, each with its
+    /// goal 35 frames past the input half, the middle of [`GOAL_AHEAD`]; no input noise).
     pub fn validate(&mut self, ds: &Dataset) -> Result<f32> {
         let k = self.state.config.frames;
         let mut windows = Vec::new();
@@ -128,7 +232,7 @@ impl Trainer {
             let n = ds.clip(c).len();
             let mut s = 0;
             while s + 2 * k <= n {
-                windows.push((c, s));
+                windows.push((c, s, (s + k - 1 + (GOAL_AHEAD.0 + GOAL_AHEAD.1) / 2).min(n - 1)));
                 s += k;
             }
         }
@@ -138,8 +242,8 @@ impl Trainer {
         let mut sum = 0.0;
         for chunk in windows.chunks(64) {
             let mut data = Vec::new();
-            for &(c, s) in chunk {
-                self.window(ds, c, s, &mut data);
+            for &(c, s, g) in chunk {
+                self.window(ds, c, s, g, &mut data);
             }
             let t = Tensor::from_vec(data, (chunk.len(), 2 * k, FEATURES), &self.device)?;
             let l = self.loss(&t.narrow(1, 0, k)?, &t.narrow(1, k, k)?)?.to_scalar::<f32>()?;
@@ -155,11 +259,11 @@ impl Trainer {
 
     /// Weights, normalization statistics, Adam moments and state, each written to a temporary
     /// file and renamed.
-    pub fn checkpoint(&self, dir: &Path, ds: &Dataset) -> Result<()> {
+    pub fn checkpoint(&self, dir: &Path) -> Result<()> {
         std::fs::create_dir_all(dir)?;
         let stats = std::collections::HashMap::from([
-            ("mean".to_string(), Tensor::from_slice(&ds.mean, FEATURES, &self.device)?),
-            ("std".to_string(), Tensor::from_slice(&ds.std, FEATURES, &self.device)?),
+            ("mean".to_string(), Tensor::from_slice(&self.mean, FEATURES, &self.device)?),
+            ("std".to_string(), Tensor::from_slice(&self.std, FEATURES, &self.device)?),
         ]);
         let tmp = dir.join("stats.safetensors.tmp");
         candle_core::safetensors::save(&stats, &tmp)?;
