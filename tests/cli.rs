@@ -73,11 +73,11 @@ fn plan_to_a_file_writes_it_whole_and_not_at_all_on_errors() {
 }
 
 #[test]
-fn run_without_walknet_weights_says_so_and_writes_nothing() {
+fn run_with_the_shipped_walknet_refuses_actions_until_transnet_and_writes_nothing() {
     let target = temp("demo.usda");
     let out = choreo(&["run", "scripts/demo.choreo", "-o", target.to_str().unwrap()]);
-    assert_eq!(out.status.code(), Some(2));
-    assert!(text(&out.stderr).contains("needs trained WalkNet weights"), "{}", text(&out.stderr));
+    assert_eq!(out.status.code(), Some(1));
+    assert!(text(&out.stderr).contains("needs TransNet"), "{}", text(&out.stderr));
     assert!(!target.exists());
 }
 

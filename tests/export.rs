@@ -2,6 +2,8 @@
 //! BVH that choreo's own importer reads back to the same joint positions, and clear errors
 //! for bad clips. The fixtures are real clips (tests/fixtures/mocap, with their licences).
 
+mod usd;
+use usd::validate;
 use choreo::body::mesh::BodyMesh;
 use choreo::body::Skeleton;
 use choreo::export::{self, Take};
@@ -16,26 +18,6 @@ fn temp(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("choreo-export-{}", std::process::id()));
     std::fs::create_dir_all(&d).unwrap();
     d.join(name)
-}
-
-/// The Python with usd-core that `tools/test.sh` sets up.
-fn python() -> PathBuf {
-    if let Ok(p) = std::env::var("CHOREO_PYTHON") {
-        return PathBuf::from(p);
-    }
-    let venv = Path::new(env!("CARGO_MANIFEST_DIR")).join(".venv/bin/python");
-    assert!(venv.exists(), "USD validation needs Python with usd-core: run tools/test.sh (it creates .venv), or set CHOREO_PYTHON");
-    venv
-}
-
-fn validate(usd: &Path, joints: Option<&Path>) -> (bool, String) {
-    let mut cmd = Command::new(python());
-    cmd.arg(Path::new(env!("CARGO_MANIFEST_DIR")).join("tools/validate_usd.py")).arg(usd);
-    if let Some(j) = joints {
-        cmd.arg("--joints").arg(j);
-    }
-    let out = cmd.output().expect("python runs");
-    (out.status.success(), format!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr)))
 }
 
 fn joints_json(motion: &choreo::motion::Motion, path: &Path) {

@@ -2,6 +2,9 @@
 //! the geometry that blocks walking, measured against the triangles themselves, not the grid.
 
 mod common;
+#[path = "../examples/common/room.rs"]
+mod room;
+use room::kenney_room;
 use choreo::nav::{self, Destination, Grid, NavConfig};
 use choreo::scene::surfaces::{SLAB_HIGH, SLAB_LOW};
 use choreo::scene::{geometry, Scene};
@@ -117,58 +120,6 @@ fn planning_a_path_across_the_house_is_fast() {
 
 /// A 8 × 6 m room of Kenney furniture (CC0 fixtures, kit units scaled by 2 in the sidecar),
 /// walls around it, one table in the middle with chairs, a sofa, a bookcase and a fridge.
-fn kenney_room(dir: &std::path::Path) -> std::path::PathBuf {
-    let fixtures = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/kenney");
-    let mut obj = String::new();
-    let mut base = 1usize;
-    let mut add = |name: &str, text: &str, offset: Vec3, turn: bool| {
-        obj.push_str(&format!("o {name}\n"));
-        let mut n = 0;
-        for line in text.lines() {
-            if let Some(rest) = line.strip_prefix("v ") {
-                let c: Vec<f32> = rest.split_whitespace().take(3).map(|x| x.parse().unwrap()).collect();
-                let (x, z) = if turn { (c[2], -c[0]) } else { (c[0], c[2]) };
-                obj.push_str(&format!("v {} {} {}\n", x + offset.x, c[1] + offset.y, z + offset.z));
-                n += 1;
-            } else if let Some(rest) = line.strip_prefix("f ") {
-                let idx: Vec<usize> = rest.split_whitespace().map(|t| t.split('/').next().unwrap().parse::<usize>().unwrap() + base - 1).collect();
-                obj.push_str(&format!("f {}\n", idx.iter().map(|i| i.to_string()).collect::<Vec<_>>().join(" ")));
-            }
-        }
-        base += n;
-    };
-    let read = |f: &str| std::fs::read_to_string(fixtures.join(f)).unwrap();
-    // Kit units: the room is 4 × 3 (8 × 6 m after scaling by 2).
-    let wall = |x0: f32, z0: f32, x1: f32, z1: f32| {
-        let mut t = String::new();
-        for (x, y, z) in [(x0, 0.0, z0), (x1, 0.0, z0), (x1, 0.0, z1), (x0, 0.0, z1), (x0, 1.4, z0), (x1, 1.4, z0), (x1, 1.4, z1), (x0, 1.4, z1)] {
-            t.push_str(&format!("v {x} {y} {z}\n"));
-        }
-        for f in ["1 2 3 4", "5 8 7 6", "1 5 6 2", "2 6 7 3", "3 7 8 4", "4 8 5 1"] {
-            t.push_str(&format!("f {f}\n"));
-        }
-        t
-    };
-    add("Floor_01", "v -2 0 -1.5\nv 2 0 -1.5\nv 2 0 1.5\nv -2 0 1.5\nf 1 4 3 2\n", Vec3::ZERO, false);
-    add("Wall_01", &wall(-2.05, -1.55, 2.05, -1.5), Vec3::ZERO, false);
-    add("Wall_02", &wall(-2.05, 1.5, 2.05, 1.55), Vec3::ZERO, false);
-    add("Wall_03", &wall(-2.05, -1.5, -2.0, 1.5), Vec3::ZERO, false);
-    add("Wall_04", &wall(2.0, -1.5, 2.05, 1.5), Vec3::ZERO, false);
-    // A partition with a doorway splits the room in two.
-    add("Wall_05", &wall(0.4, -1.5, 0.45, 0.5), Vec3::ZERO, false);
-    add("Table_01", &read("table.obj"), Vec3::new(-0.9, 0.0, 0.0), false);
-    add("Chair_01", &read("chair.obj"), Vec3::new(-0.9, 0.0, -0.45), false);
-    add("Chair_02", &read("chair.obj"), Vec3::new(-0.9, 0.0, 0.45), false);
-    add("LoungeSofa_01", &read("loungeSofa.obj"), Vec3::new(1.2, 0.0, 1.25), false);
-    add("BookcaseClosed_01", &read("bookcaseClosed.obj"), Vec3::new(1.2, 0.0, -1.35), false);
-    add("KitchenFridge_01", &read("kitchenFridge.obj"), Vec3::new(-1.8, 0.0, -1.25), true);
-    add("Desk_01", &read("desk.obj"), Vec3::new(1.6, 0.0, -0.2), true);
-    let path = dir.join("kenney_room.obj");
-    std::fs::write(&path, obj).unwrap();
-    std::fs::write(dir.join("kenney_room.ron"), "(up: Some(Y), scale: Some(2.0))").unwrap();
-    path
-}
-
 #[test]
 fn paths_in_a_room_built_from_kenney_furniture_stay_free() {
     let dir = tempdir();

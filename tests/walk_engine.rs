@@ -2,6 +2,7 @@
 //! path starts, every generated frame is a valid pose, goals are followed in order, and a goal
 //! that is never reached ends the walk instead of looping forever.
 
+mod usd;
 use choreo::engine::walk::{follow, place_seed, WalkModel, WalkParams};
 use choreo::nav::Goal;
 use choreo::nets::walknet::WalkNetConfig;
@@ -67,4 +68,22 @@ fn run_refuses_plans_it_cannot_animate_yet_and_writes_nothing() {
     assert!(!out.exists());
     // The engine loads what training wrote.
     assert!(WalkModel::load(&ckpt).is_ok());
+}
+
+#[test]
+fn the_shipped_walknet_walks_a_script_into_usd_that_validates() {
+    let bin = env!("CARGO_BIN_EXE_choreo");
+    let dir = std::env::temp_dir().join(format!("choreo-shipped-walk-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let script = dir.join("walk.choreo");
+    std::fs::write(&script, "walk_to sofa\nwalk_to fridge\n").unwrap();
+    let out = dir.join("walk.usda");
+    let r = std::process::Command::new(bin).args(["run", script.to_str().unwrap(), "-o", out.to_str().unwrap()]).output().unwrap();
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let (ok, report) = usd::validate(&out, None);
+    assert!(ok, "{report}");
+    // The file reads back as the motion that was generated, and it walked.
+    let m = choreo::data::usda::load(&out).unwrap();
+    assert!(m.len() > 60);
+    assert!(m.root[0].distance(*m.root.last().unwrap()) > 2.0);
 }

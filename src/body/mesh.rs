@@ -123,6 +123,28 @@ impl BodyMesh {
     }
 }
 
+impl BodyMesh {
+    /// The toe tip of a foot: the front-most vertex (in the bind pose) bound mostly to the
+    /// foot's last joint (10 left, 11 right).
+    pub fn toe_tip(&self, foot_joint: usize) -> usize {
+        (0..self.positions.len())
+            .filter(|&i| self.joints[i][0] as usize == foot_joint && self.weights[i][0] > 0.5)
+            .max_by(|&a, &b| self.positions[a].z.total_cmp(&self.positions[b].z))
+            .unwrap_or(0)
+    }
+
+    /// One vertex, skinned by a world pose.
+    pub fn skin_vertex(&self, skeleton: &crate::body::Skeleton, pose: &crate::body::WorldPose, vertex: usize) -> Vec3 {
+        (0..4)
+            .map(|k| {
+                let j = self.joints[vertex][k] as usize;
+                let m = glam::Mat4::from_rotation_translation(pose.rotations[j], pose.positions[j]) * skeleton.bind[j].inverse();
+                m.transform_point3(self.positions[vertex]) * self.weights[vertex][k]
+            })
+            .sum()
+    }
+}
+
 /// Linear blend skinning: the mesh posed by a world pose (`M_j = World_j · Bind_j⁻¹`).
 pub fn skin(mesh: &BodyMesh, skeleton: &crate::body::Skeleton, pose: &crate::body::WorldPose) -> Vec<Vec3> {
     let m: Vec<glam::Mat4> = (0..crate::body::JOINTS)

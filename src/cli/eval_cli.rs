@@ -1,5 +1,7 @@
 //! `choreo eval FILE`: the metrics of a motion file (a `.usda` choreo wrote, or any clip
 //! `convert` reads), as a table or JSON; with a scene, also the frames inside its geometry.
+//! `choreo eval SCRIPT` runs the script and measures the motion against its own plan: the
+//! deviation from the planned paths, and how far each walk ends from where it was sent.
 
 use crate::scene::UpAxis;
 use std::path::Path;
@@ -33,6 +35,53 @@ pub fn run(file: &Path, scene: Option<&Path>, up: Option<UpAxis>, json: bool) ->
         outln!("{}", serde_json::to_string_pretty(&m).unwrap_or_default());
     } else {
         out!("{}", m.table());
+    }
+    ExitCode::SUCCESS
+}
+
+/// How far one walk of a script ended from its target.
+#[derive(serde::Serialize)]
+struct WalkEnd {
+    line: usize,
+    goal_error: f32,
+}
+
+pub fn script(plan: &crate::plan::Plan, scene: &crate::scene::Scene, weights: Option<&Path>, json: bool) -> ExitCode {
+    let model = match super::run_cli::load_model(weights) {
+        Ok(m) => m,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(1);
+        }
+    };
+    let done = match crate::engine::run::run(plan, &model, crate::engine::walk::WalkParams::default()) {
+        Ok(p) => p,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(1);
+        }
+    };
+    let walks: Vec<&crate::plan::Walk> = plan.steps.iter().filter_map(|s| if let crate::plan::Step::Walk(w) = s { Some(w) } else { None }).collect();
+    let path: Vec<glam::Vec3> = walks.iter().flat_map(|w| w.path.iter().map(|p| glam::Vec3::from_array(*p))).collect();
+    let goal = walks.last().map(|w| glam::Vec3::from_array(w.to));
+    let grid = crate::nav::Grid::build(scene, crate::nav::NavConfig::default());
+    let m = crate::eval::evaluate(&done.motion, scene.floor_height, (!path.is_empty()).then_some(&path[..]), goal, Some(&grid));
+    let ends: Vec<WalkEnd> = done
+        .segments
+        .iter()
+        .filter_map(|seg| {
+            let w = walks.iter().find(|w| w.line == seg.line)?;
+            let r = done.motion.root.get(seg.frames.end.checked_sub(1)?)?;
+            Some(WalkEnd { line: seg.line, goal_error: r.with_y(0.0).distance(glam::Vec3::from_array(w.to).with_y(0.0)) })
+        })
+        .collect();
+    if json {
+        outln!("{}", serde_json::to_string_pretty(&serde_json::json!({ "metrics": m, "walks": ends })).unwrap_or_default());
+    } else {
+        out!("{}", m.table());
+        for e in &ends {
+            outln!("walk on line {:<3}     ends {:.3} m from its target", e.line, e.goal_error);
+        }
     }
     ExitCode::SUCCESS
 }

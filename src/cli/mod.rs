@@ -95,8 +95,8 @@ enum Command {
         /// Random seed; overrides the script's `seed`.
         #[arg(long)]
         seed: Option<u64>,
-        /// WalkNet weights: a training checkpoint folder (default: assets/models/walknet when
-        /// it is shipped).
+        /// WalkNet weights: a training checkpoint folder (default: the shipped
+        /// assets/models/walknet.safetensors).
         #[arg(long)]
         walknet: Option<PathBuf>,
     },
@@ -113,7 +113,12 @@ enum Command {
     /// Measure a motion file (.usda written by choreo, or any clip `convert` reads): foot
     /// skate, jitter; with --scene, frames inside geometry.
     Eval {
+        /// A motion file (.usda that choreo wrote, .bvh, .amc, .npz), or a script (.choreo): the
+        /// script is run, and measured against its plan and scene.
         file: PathBuf,
+        /// For scripts: WalkNet weights (a checkpoint folder; default: the shipped ones).
+        #[arg(long)]
+        walknet: Option<PathBuf>,
         #[arg(long)]
         scene: Option<PathBuf>,
         #[arg(long, value_enum)]
@@ -247,20 +252,17 @@ pub fn main() -> ExitCode {
             let output = output.unwrap_or_else(|| common.script.with_extension("usda"));
             let seed = seed.unwrap_or(plan.seed);
             eprintln!("compiled: {} (seed {seed})", plan.summary());
-            let weights = walknet.or_else(|| Some(PathBuf::from("assets/models/walknet")).filter(|p| p.join("model.safetensors").exists()));
-            let Some(weights) = weights else {
-                eprintln!(
-                    "error: motion synthesis needs trained WalkNet weights, and none are shipped yet (train with `choreo train walknet`, \
-                     then pass `--walknet checkpoints/walknet`); nothing was written to `{}`; `choreo plan {}` prints the action plan",
-                    output.display(),
-                    common.script.display()
-                );
-                return ExitCode::from(2);
-            };
-            run_cli::run(plan, &weights, &output, out.scene.as_ref())
+            run_cli::run(plan, walknet.as_deref(), &output, out.scene.as_ref())
         }
         Command::Bench { what: BenchCommand::Walknet { checkpoint, size, seconds } } => bench::walknet(checkpoint.as_deref(), &size, seconds),
-        Command::Eval { file, scene, up, format } => eval_cli::run(&file, scene.as_deref(), up.map(Into::into), format == Format::Json),
+        Command::Eval { file, scene, up, format, walknet } if file.extension().is_some_and(|e| e == "choreo") => {
+            let common = Common { script: file, scene, up, format };
+            let out = compile(&common);
+            report(&out, Format::Human);
+            let (Some(plan), Some(scene)) = (&out.plan, &out.scene) else { return exit(&out) };
+            eval_cli::script(plan, scene, walknet.as_deref(), format == Format::Json)
+        }
+        Command::Eval { file, scene, up, format, .. } => eval_cli::run(&file, scene.as_deref(), up.map(Into::into), format == Format::Json),
         Command::Convert { clip, output, up } => convert::run(&clip, &output, matches!(up, Up::Z)),
         Command::Data { command: DataCommand::Report { dir } } => {
             let files = crate::data::report::motion_files(&dir);

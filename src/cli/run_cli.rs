@@ -10,21 +10,29 @@ use crate::scene::Scene;
 use std::path::Path;
 use std::process::ExitCode;
 
-pub fn run(plan: &Plan, weights: &Path, output: &Path, scene: Option<&Scene>) -> ExitCode {
+/// A checkpoint folder's WalkNet, or the shipped one.
+pub fn load_model(weights: Option<&Path>) -> Result<WalkModel, String> {
+    match weights {
+        Some(dir) => WalkModel::load(dir).map_err(|e| format!("WalkNet weights in `{}`: {e}", dir.display())),
+        None => WalkModel::shipped().map_err(|e| format!("the shipped WalkNet: {e}")),
+    }
+}
+
+pub fn run(plan: &Plan, weights: Option<&Path>, output: &Path, scene: Option<&Scene>) -> ExitCode {
     if !export::writable(output) {
         eprintln!("error: `{}`: choreo writes .usda, .bvh, .npz and .html", output.display());
         return ExitCode::from(1);
     }
-    let model = match WalkModel::load(weights) {
+    let model = match load_model(weights) {
         Ok(m) => m,
         Err(e) => {
-            eprintln!("error: WalkNet weights in `{}`: {e}", weights.display());
+            eprintln!("error: {e}");
             return ExitCode::from(1);
         }
     };
     let t = std::time::Instant::now();
     let motion = match run_plan(plan, &model, WalkParams::default()) {
-        Ok(m) => m,
+        Ok(p) => p.motion,
         Err(e) => {
             eprintln!("error: {e}; nothing was written to `{}`", output.display());
             return ExitCode::from(1);

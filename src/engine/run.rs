@@ -25,7 +25,20 @@ pub fn seed_walk() -> Motion {
     crate::data::amass::from_bytes("assets/motion/seed_walk.npz", SEED, false).expect("assets/motion/seed_walk.npz is built by `cargo run --example make_seed`")
 }
 
-pub fn run(plan: &Plan, model: &WalkModel, params: WalkParams) -> Result<Motion, EngineError> {
+/// The motion of a plan, and which frames animate which statement.
+pub struct Performance {
+    pub motion: Motion,
+    pub segments: Vec<Segment>,
+}
+
+/// Frames `frames` of the motion perform the statement on `line`.
+#[derive(Clone, Debug)]
+pub struct Segment {
+    pub line: usize,
+    pub frames: std::ops::Range<usize>,
+}
+
+pub fn run(plan: &Plan, model: &WalkModel, params: WalkParams) -> Result<Performance, EngineError> {
     // Refuse before spending any time on the walks.
     for step in &plan.steps {
         match step {
@@ -38,11 +51,14 @@ pub fn run(plan: &Plan, model: &WalkModel, params: WalkParams) -> Result<Motion,
     let facing = Vec3::from_array(plan.start.facing);
     let seed = place_seed(&seed_walk(), start, facing);
     let mut all = seed.clone();
+    let k = seed.len();
+    let mut segments = Vec::new();
     for step in &plan.steps {
         match step {
             Step::Walk(w) => {
-                let goals: Vec<Goal> = w.goals.iter().map(|g| Goal { position: Vec3::from_array(g.position), tangent: Vec3::from_array(g.tangent) }).collect();
+                let goals = walking_goals(w);
                 let (m, reached) = follow(model, &all, &goals, params)?;
+                segments.push(Segment { line: w.line, frames: all.len() - k..all.len() - k + m.len() });
                 all.root.extend(m.root);
                 all.rotations.extend(m.rotations);
                 if reached < goals.len() {
@@ -53,6 +69,20 @@ pub fn run(plan: &Plan, model: &WalkModel, params: WalkParams) -> Result<Motion,
             Step::Wait(w) => return Err(EngineError::NotBuilt { line: w.line, what: "`wait`".into() }),
         }
     }
-    let k = seed.len();
-    Ok(Motion { fps: all.fps, root: all.root[k..].to_vec(), rotations: all.rotations[k..].to_vec() })
+    Ok(Performance { motion: Motion { fps: all.fps, root: all.root[k..].to_vec(), rotations: all.rotations[k..].to_vec() }, segments })
+}
+
+/// The goals WalkNet follows for a walk. The plan's last goal faces the way the body should end
+/// up (towards the object it walked to), which can be across the path; WalkNet arrives along
+/// the path instead, and turning to face the object is the transition's job.
+fn walking_goals(w: &crate::plan::Walk) -> Vec<Goal> {
+    let mut goals: Vec<Goal> = w.goals.iter().map(|g| Goal { position: Vec3::from_array(g.position), tangent: Vec3::from_array(g.tangent) }).collect();
+    let from = goals.len().checked_sub(2).map_or(Vec3::from_array(w.from), |i| goals[i].position);
+    if let Some(last) = goals.last_mut() {
+        let along = (last.position - from).with_y(0.0);
+        if along.length() > 1e-3 {
+            last.tangent = along.normalize();
+        }
+    }
+    goals
 }

@@ -35,6 +35,28 @@ impl Default for WalkParams {
     }
 }
 
+const SHIPPED_WEIGHTS: &[u8] = include_bytes!("../../assets/models/walknet.safetensors");
+const SHIPPED_CARD: &str = include_str!("../../assets/models/walknet.ron");
+
+/// What the shipped weights are: `assets/models/walknet.ron`.
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
+pub struct ModelCard {
+    pub name: String,
+    pub config: WalkNetConfig,
+    /// Training: steps, batch, learning rate, goals, input noise, the final losses.
+    pub training: std::collections::BTreeMap<String, String>,
+    pub data: String,
+    pub licence: String,
+    /// The metrics, as measured by `cargo run --release --example walk_metrics`.
+    pub metrics: std::collections::BTreeMap<String, String>,
+}
+
+impl ModelCard {
+    pub fn shipped() -> Result<ModelCard> {
+        ron::from_str(SHIPPED_CARD).map_err(|e| candle_core::Error::Msg(format!("assets/models/walknet.ron: {e}")))
+    }
+}
+
 pub struct WalkModel {
     pub net: WalkNet,
     mean: Vec<f32>,
@@ -52,6 +74,38 @@ impl WalkModel {
         varmap.load(dir.join("model.safetensors"))?;
         let stats = candle_core::safetensors::load(dir.join("stats.safetensors"), &device)?;
         Ok(WalkModel { net, mean: stats["mean"].to_vec1()?, std: stats["std"].to_vec1()?, device })
+    }
+
+    /// The weights that ship in the binary (`assets/models/walknet.safetensors`, described by
+    /// `walknet.ron`; trained on Bandai data, CC BY-NC 4.0).
+    pub fn shipped() -> Result<WalkModel> {
+        let card = ModelCard::shipped()?;
+        Self::from_bytes(card.config, SHIPPED_WEIGHTS)
+    }
+
+    /// A shipped-format model: the network's tensors plus `stats.mean` and `stats.std`.
+    pub fn from_bytes(config: WalkNetConfig, bytes: &[u8]) -> Result<WalkModel> {
+        let device = Device::Cpu;
+        let mut tensors = candle_core::safetensors::load_buffer(bytes, &device)?;
+        let mean = tensors.remove("stats.mean").ok_or_else(|| candle_core::Error::Msg("no stats.mean in the weights".into()))?.to_vec1()?;
+        let std = tensors.remove("stats.std").ok_or_else(|| candle_core::Error::Msg("no stats.std in the weights".into()))?.to_vec1()?;
+        let net = WalkNet::new(config, VarBuilder::from_tensors(tensors, DType::F32, &device))?;
+        Ok(WalkModel { net, mean, std, device })
+    }
+
+    /// A checkpoint folder in the shipped format: the network and its statistics in one
+    /// safetensors file (`ModelCard::ship` writes it).
+    pub fn checkpoint_to_bytes(dir: &Path) -> Result<Vec<u8>> {
+        let device = Device::Cpu;
+        let mut tensors = candle_core::safetensors::load(dir.join("model.safetensors"), &device)?;
+        let stats = candle_core::safetensors::load(dir.join("stats.safetensors"), &device)?;
+        tensors.insert("stats.mean".into(), stats["mean"].clone());
+        tensors.insert("stats.std".into(), stats["std"].clone());
+        let tmp = std::env::temp_dir().join(format!("choreo-ship-{}.safetensors", std::process::id()));
+        candle_core::safetensors::save(&tensors, &tmp)?;
+        let bytes = std::fs::read(&tmp)?;
+        let _ = std::fs::remove_file(&tmp);
+        Ok(bytes)
     }
 
     /// A model with fresh weights and unit statistics (tests).
@@ -96,6 +150,10 @@ impl WalkModel {
     }
 }
 
+/// How far past its closest approach to the final goal a walk goes before it is cut there
+/// (a few frames, so that noise in one frame does not end the walk early).
+const FINAL_OVERSHOOT: f32 = 0.05;
+
 /// Walk from a seed (at least K frames, already placed in the scene) through the goals.
 /// Returns the generated frames (without the seed) and how many goals were reached.
 pub fn follow(model: &WalkModel, seed: &Motion, goals: &[Goal], params: WalkParams) -> Result<(Motion, usize)> {
@@ -109,6 +167,8 @@ pub fn follow(model: &WalkModel, seed: &Motion, goals: &[Goal], params: WalkPara
     // Weighted sums of the forecasts of each coming frame, and their total weights.
     let mut sums = vec![[0.0f32; FEATURES]; k];
     let mut weights = vec![0.0f32; k];
+    // Nearest distance to the final goal so far, and the walk's length then.
+    let mut closest = (f32::MAX, 0);
     while reached < goals.len() {
         let g = &goals[reached];
         let forecast = model.forecast(&m, g)?;
@@ -127,10 +187,22 @@ pub fn follow(model: &WalkModel, seed: &Motion, goals: &[Goal], params: WalkPara
         let (root, rot) = decode_frame(&mean);
         m.push(root, rot);
         on_goal += 1;
-        if root.with_y(0.0).distance(g.position.with_y(0.0)) < params.switch_radius {
+        let distance = root.with_y(0.0).distance(g.position.with_y(0.0));
+        if reached + 1 == goals.len() {
+            // The last goal is where the walk ends: walk on to the closest approach, and cut
+            // the walk at the frame nearest to the goal.
+            if distance < closest.0 {
+                closest = (distance, m.len());
+            } else if closest.0 < params.switch_radius && distance > closest.0 + FINAL_OVERSHOOT {
+                m.root.truncate(closest.1);
+                m.rotations.truncate(closest.1);
+                reached += 1;
+            }
+        } else if distance < params.switch_radius {
             reached += 1;
             on_goal = 0;
-        } else if on_goal >= params.max_frames_per_goal {
+        }
+        if reached < goals.len() && on_goal >= params.max_frames_per_goal {
             break;
         }
     }

@@ -8,7 +8,7 @@ use crate::body::mesh::BodyMesh;
 use crate::body::Skeleton;
 use crate::motion::Motion;
 use crate::nav::Grid;
-use glam::{Mat4, Vec2, Vec3};
+use glam::{Vec2, Vec3};
 use serde::Serialize;
 
 #[derive(Clone, Debug, Default, Serialize)]
@@ -28,30 +28,14 @@ pub struct Metrics {
     pub jitter: f32,
 }
 
-/// The mesh vertex used for foot skate: the front-most vertex of the right foot (the toe
-/// tip), chosen once from the bind pose.
+/// The mesh vertex used for foot skate: the right foot's toe tip.
 pub fn right_toe_vertex(mesh: &BodyMesh) -> usize {
-    (0..mesh.positions.len())
-        .filter(|&i| mesh.joints[i][0] == 11 && mesh.weights[i][0] > 0.5)
-        .max_by(|&a, &b| mesh.positions[a].z.total_cmp(&mesh.positions[b].z))
-        .unwrap_or(0)
+    mesh.toe_tip(11)
 }
 
 /// Track of one mesh vertex through a motion (skinning only that vertex).
 pub fn vertex_track(m: &Motion, mesh: &BodyMesh, skel: &Skeleton, vertex: usize) -> Vec<Vec3> {
-    let v = mesh.positions[vertex];
-    (0..m.len())
-        .map(|f| {
-            let pose = m.pose(skel, f);
-            (0..4)
-                .map(|k| {
-                    let j = mesh.joints[vertex][k] as usize;
-                    let s = Mat4::from_rotation_translation(pose.rotations[j], pose.positions[j]) * skel.bind[j].inverse();
-                    s.transform_point3(v) * mesh.weights[vertex][k]
-                })
-                .sum()
-        })
-        .collect()
+    (0..m.len()).map(|f| mesh.skin_vertex(skel, &m.pose(skel, f), vertex)).collect()
 }
 
 fn distance_to_polyline(p: Vec2, path: &[Vec2]) -> f32 {

@@ -1,0 +1,38 @@
+//! Ship a WalkNet checkpoint (developers): writes `assets/models/walknet.safetensors` (the
+//! network and its normalization statistics) and the card `assets/models/walknet.ron`.
+//! `cargo run --release --example ship_walknet -- CHECKPOINT_DIR [METRICS.ron]`, where the
+//! metrics file is what `walk_metrics --card FILE` wrote.
+use choreo::engine::walk::{ModelCard, WalkModel};
+use std::collections::BTreeMap;
+use std::path::Path;
+
+fn main() {
+    let mut args = std::env::args().skip(1);
+    let dir = args.next().expect("checkpoint dir");
+    let dir = Path::new(&dir);
+    let metrics: BTreeMap<String, String> = args.next().map(|f| ron::from_str(&std::fs::read_to_string(f).unwrap()).unwrap()).unwrap_or_default();
+    let state: choreo::train::walknet::State = serde_json::from_str(&std::fs::read_to_string(dir.join("state.json")).unwrap()).unwrap();
+    let mut training = BTreeMap::new();
+    training.insert("steps".into(), state.step.to_string());
+    training.insert("batch".into(), state.batch.to_string());
+    training.insert("learning rate".into(), format!("{:e}", state.lr));
+    training.insert("goals".into(), state.goals.clone());
+    training.insert("loss".into(), "L2 on normalized features, all K output frames".into());
+    training.insert("train loss".into(), format!("{:.4}", state.train_loss));
+    training.insert("validation loss".into(), state.val_loss.map_or("-".into(), |v| format!("{v:.4}")));
+    training.insert("command".into(), format!("choreo data build && choreo train walknet --size small --steps {} --out {}", state.step, dir.display()));
+    let card = ModelCard {
+        name: "WalkNet (choreo, small)".into(),
+        config: state.config,
+        training,
+        data: "Bandai-Namco Research Motion Dataset: forward walks (walk, walk-turn-left/right, all styles), retargeted to SMPL-24, mirrored; every tenth clip held out for validation (`choreo data build`)".into(),
+        licence: "CC BY-NC 4.0 (trained on the Bandai-Namco Research Motion Dataset); see assets/models/LICENSE.md".into(),
+        metrics,
+    };
+    let out = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/models");
+    std::fs::create_dir_all(&out).unwrap();
+    std::fs::write(out.join("walknet.safetensors"), WalkModel::checkpoint_to_bytes(dir).unwrap()).unwrap();
+    let text = ron::ser::to_string_pretty(&card, ron::ser::PrettyConfig::default()).unwrap();
+    std::fs::write(out.join("walknet.ron"), format!("// What assets/models/walknet.safetensors is. Written by `cargo run --release --example ship_walknet`.\n{text}\n")).unwrap();
+    println!("shipped {} (step {}) to {}", dir.display(), state.step, out.display());
+}

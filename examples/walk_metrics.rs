@@ -1,0 +1,205 @@
+//! The WalkNet numbers of issue 4, on paths nobody tuned on: random walks across the small
+//! house and across a large generated hall (`common/room.rs`), and a 200 m loop.
+//!
+//! `cargo run --release --example walk_metrics -- [CHECKPOINT_DIR] [--paths N] [--seed S] [--loop-m M]`
+//! Environment: `BLEND`, `SWITCH` override the engine's parameters.
+#[path = "common/room.rs"]
+mod room;
+
+use choreo::engine::walk::{follow, place_seed, WalkModel, WalkParams};
+use choreo::eval::{evaluate, Metrics};
+use choreo::motion::Motion;
+use choreo::nav::{self, Destination, Goal, Grid, NavConfig};
+use choreo::scene::Scene;
+use glam::Vec3;
+use std::time::Instant;
+
+struct Rng(u64);
+impl Rng {
+    fn uniform(&mut self) -> f32 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        (self.0 >> 11) as f32 / (1u64 << 53) as f32
+    }
+}
+
+fn params() -> WalkParams {
+    let env = |k: &str| std::env::var(k).ok().and_then(|v| v.parse::<f32>().ok());
+    let d = WalkParams::default();
+    WalkParams { switch_radius: env("SWITCH").unwrap_or(d.switch_radius), blend: env("BLEND").unwrap_or(d.blend), ..d }
+}
+
+/// Walk `goals` from a seed placed at `start` facing the first goal; with `LOCK=1`, feet
+/// pinned by the contact pass.
+fn walk(model: &WalkModel, start: Vec3, goals: &[Goal]) -> (Motion, usize) {
+    let seed = place_seed(&choreo::engine::run::seed_walk(), start, goals[0].tangent);
+    let (m, reached) = follow(model, &seed, goals, params()).expect("the network runs");
+    if std::env::var("LOCK").is_ok_and(|v| v == "1") {
+        (choreo::engine::contact::lock_feet(&m, 0.0, Default::default()), reached)
+    } else {
+        (m, reached)
+    }
+}
+
+struct Row {
+    length: f32,
+    reached: bool,
+    m: Metrics,
+}
+
+fn scene_walks(model: &WalkModel, name: &str, scene: &Scene, paths: usize, rng: &mut Rng) -> Vec<Row> {
+    let grid = Grid::build(scene, NavConfig::default());
+    let free: Vec<_> = grid.free_cells().collect();
+    let mut rows = Vec::new();
+    let mut tries = 0;
+    while rows.len() < paths && tries < 1000 {
+        tries += 1;
+        let a = grid.center(free[(rng.uniform() * free.len() as f32) as usize % free.len()]);
+        let b = grid.center(free[(rng.uniform() * free.len() as f32) as usize % free.len()]);
+        if a.distance(b) < 4.0 {
+            continue;
+        }
+        let Ok(w) = nav::plan_walk(&grid, scene, a, &[], &Destination::Point(b), |_, _| None) else { continue };
+        let goals = &w.route.goals;
+        let (m, reached) = walk(model, a, goals);
+        let metrics = evaluate(&m, scene.floor_height, Some(&w.route.points), Some(w.end), Some(&grid));
+        println!("  {name} path {}: {:.1} m, {} goals, reached {reached}/{}", rows.len() + 1, w.route.length, goals.len(), goals.len());
+        rows.push(Row { length: w.route.length, reached: reached == goals.len(), m: metrics });
+    }
+    rows
+}
+
+fn summary(name: &str, rows: &[Row]) {
+    let n = rows.len() as f32;
+    let mean = |f: &dyn Fn(&Metrics) -> f32| rows.iter().map(|r| f(&r.m)).sum::<f32>() / n;
+    let max = |f: &dyn Fn(&Metrics) -> f32| rows.iter().map(|r| f(&r.m)).fold(0.0, f32::max);
+    println!(
+        "| {name} | {} | {:.0} m | {}/{} | {:.2} | {:.2} | {:.3} / {:.3} | {:.2} / {:.2} | {} | {:.0} |",
+        rows.len(),
+        rows.iter().map(|r| r.length).sum::<f32>(),
+        rows.iter().filter(|r| r.reached).count(),
+        rows.len(),
+        mean(&|m| m.foot_skate_vertex),
+        mean(&|m| m.foot_skate_joint),
+        mean(&|m| m.final_goal_error.unwrap_or(f32::NAN)),
+        max(&|m| m.final_goal_error.unwrap_or(f32::NAN)),
+        mean(&|m| m.path_deviation_mean.unwrap_or(f32::NAN)),
+        max(&|m| m.path_deviation_max.unwrap_or(f32::NAN)),
+        rows.iter().map(|r| r.m.penetrating_frames.unwrap_or(0)).sum::<usize>(),
+        mean(&|m| m.jitter),
+    );
+}
+
+/// A rounded rectangle of goals 1 m apart, lap after lap, until `metres`.
+fn loop_goals(metres: f32) -> (Vec<Goal>, usize) {
+    let (hw, hd, r) = (4.0f32, 2.5f32, 1.5f32);
+    let mut pts = Vec::new();
+    // Counter-clockwise seen from +Y, as a dense polyline: four straights, and four quarter
+    // circles of radius r, each from angle a0 down to a0 − 90°.
+    let corner = |cx: f32, cz: f32, a0: f32, pts: &mut Vec<Vec3>| {
+        for i in 0..8 {
+            let a = a0 - i as f32 / 8.0 * std::f32::consts::FRAC_PI_2;
+            pts.push(Vec3::new(cx + r * a.cos(), 0.0, cz + r * a.sin()));
+        }
+    };
+    let straight = |a: Vec3, b: Vec3, pts: &mut Vec<Vec3>| {
+        for i in 0..20 {
+            pts.push(a.lerp(b, i as f32 / 20.0));
+        }
+    };
+    use std::f32::consts::{FRAC_PI_2, PI};
+    let (x, z) = (hw - r, hd - r);
+    straight(Vec3::new(x, 0.0, -hd), Vec3::new(-x, 0.0, -hd), &mut pts);
+    corner(-x, -z, -FRAC_PI_2, &mut pts);
+    straight(Vec3::new(-hw, 0.0, -z), Vec3::new(-hw, 0.0, z), &mut pts);
+    corner(-x, z, PI, &mut pts);
+    straight(Vec3::new(-x, 0.0, hd), Vec3::new(x, 0.0, hd), &mut pts);
+    corner(x, z, FRAC_PI_2, &mut pts);
+    straight(Vec3::new(hw, 0.0, z), Vec3::new(hw, 0.0, -z), &mut pts);
+    corner(x, -z, 0.0, &mut pts);
+    pts.push(pts[0]);
+    let lap = choreo::nav::path::sample_goals(&pts, 1.0, None);
+    let lap_len = choreo::nav::path::length(&pts);
+    let laps = (metres / lap_len).ceil() as usize;
+    let mut goals = Vec::new();
+    for _ in 0..laps {
+        goals.extend(lap.iter().cloned());
+    }
+    (goals, lap.len())
+}
+
+fn long_loop(model: &WalkModel, metres: f32) {
+    let (goals, per_lap) = loop_goals(metres);
+    let start = goals.last().unwrap().position;
+    let t = Instant::now();
+    let (m, reached) = walk(model, start, &goals);
+    let took = t.elapsed().as_secs_f64();
+    let walked: f32 = m.root.windows(2).map(|w| w[0].with_y(0.0).distance(w[1].with_y(0.0))).sum();
+    println!("\n200 m loop: {} goals ({} laps of {per_lap}), reached {reached}; walked {walked:.0} m in {:.0} s of motion, {took:.0} s to generate", goals.len(), goals.len() / per_lap, m.duration());
+    // Which frames belong to which goal: replay the switching rule on the motion.
+    let radius = params().switch_radius;
+    let mut switch_at = Vec::new();
+    let mut g = 0;
+    for (i, r) in m.root.iter().enumerate() {
+        if g < goals.len() && r.with_y(0.0).distance(goals[g].position) < radius {
+            switch_at.push(i);
+            g += 1;
+        }
+    }
+    // A goal's miss distance: how close the trajectory comes to it between the switches to the
+    // goals before and after it.
+    let miss = |gi: usize| -> f32 {
+        let a = if gi == 0 { 0 } else { switch_at[gi - 1] };
+        let b = switch_at.get(gi + 1).copied().unwrap_or(m.len() - 1);
+        m.root[a..=b].iter().map(|r| r.with_y(0.0).distance(goals[gi].position)).fold(f32::MAX, f32::min)
+    };
+    let laps = switch_at.len() / per_lap;
+    let mut which = vec![0];
+    if laps > 1 {
+        which.push(laps - 1);
+    }
+    for lap in which {
+        let d: Vec<f32> = (lap * per_lap..((lap + 1) * per_lap).min(switch_at.len())).map(miss).collect();
+        println!("  lap {}: goals missed by {:.3} m mean, {:.3} m max", lap + 1, d.iter().sum::<f32>() / d.len().max(1) as f32, d.iter().copied().fold(0.0, f32::max));
+    }
+    let minute = 1800.min(m.len() / 2);
+    let part = |a: usize, b: usize| evaluate(&Motion { fps: m.fps, root: m.root[a..b].to_vec(), rotations: m.rotations[a..b].to_vec() }, 0.0, None, None, None);
+    let (first, last) = (part(0, minute), part(m.len() - minute, m.len()));
+    println!("  foot skate, first minute: {:.2} cm/frame (toe vertex), {:.2} (toe joint); last minute: {:.2}, {:.2}", first.foot_skate_vertex, first.foot_skate_joint, last.foot_skate_vertex, last.foot_skate_joint);
+    println!("  speed: {:.2} ms per frame, real-time ×{:.1}", took * 1e3 / m.len() as f64, m.duration() as f64 / took);
+}
+
+fn main() {
+    let mut args = std::env::args().skip(1);
+    let mut dir = None;
+    let (mut paths, mut seed, mut loop_m) = (8usize, 2026u64, 200.0f32);
+    while let Some(a) = args.next() {
+        match a.as_str() {
+            "--paths" => paths = args.next().unwrap().parse().unwrap(),
+            "--seed" => seed = args.next().unwrap().parse().unwrap(),
+            "--loop-m" => loop_m = args.next().unwrap().parse().unwrap(),
+            _ => dir = Some(a),
+        }
+    }
+    let model = match dir {
+        Some(d) => WalkModel::load(std::path::Path::new(&d)).expect("a WalkNet checkpoint"),
+        None => WalkModel::shipped().expect("the shipped WalkNet"),
+    };
+    println!("engine: {:?}", params());
+    let mut rng = Rng(seed);
+    let house = choreo::scene::embedded::small_house(None).unwrap();
+    let tmp = std::env::temp_dir().join(format!("choreo-walk-metrics-{}", std::process::id()));
+    std::fs::create_dir_all(&tmp).unwrap();
+    let hall = choreo::scene::load::load_path(&room::large_room(&tmp, seed), None).unwrap();
+    let a = scene_walks(&model, "house", &house, paths, &mut rng);
+    let b = scene_walks(&model, "hall", &hall, paths, &mut rng);
+    println!("\n| scene | paths | length | reached | skate vertex cm/f | skate joint cm/f | final error m mean / max | deviation m mean / max | frames in furniture | jitter m/s³ |");
+    println!("|---|---|---|---|---|---|---|---|---|---|");
+    summary("small house", &a);
+    summary("generated hall", &b);
+    if loop_m > 0.0 {
+        long_loop(&model, loop_m);
+    }
+    let _ = std::fs::remove_dir_all(&tmp);
+}

@@ -1,0 +1,186 @@
+//! Foot contact clean-up: where a foot's toe tip is on the floor, pin it there.
+//!
+//! WalkNet's feet slide a little while planted, because each frame is a fresh prediction. This
+//! pass finds each foot's contacts (runs of frames with the toe tip within `height` of the
+//! floor), holds the foot at the mean of where the network put it during the run, and moves the
+//! leg there with analytic two-bone IK (hip and knee turn; the ankle keeps its orientation, so
+//! the whole foot moves rigidly). The correction fades in and out over `blend` frames either
+//! side of a contact, and a toe below the floor is lifted onto it. The pelvis is not touched.
+
+use crate::body::mesh::BodyMesh;
+use crate::body::{Skeleton, JOINTS};
+use crate::motion::Motion;
+use glam::{Quat, Vec3};
+
+#[derive(Clone, Copy, Debug)]
+pub struct FootLock {
+    /// Toe-tip height above the floor (metres) below which a foot is planted.
+    pub height: f32,
+    /// Frames over which a correction fades in before a contact and out after it.
+    pub blend: usize,
+}
+
+impl Default for FootLock {
+    fn default() -> Self {
+        FootLock { height: 0.03, blend: 4 }
+    }
+}
+
+/// (hip, knee, ankle, toe joint) of the left and right legs.
+const LEGS: [[usize; 4]; 2] = [[1, 4, 7, 10], [2, 5, 8, 11]];
+
+/// The motion with its feet pinned where they touch the floor at `floor`.
+pub fn lock_feet(m: &Motion, floor: f32, params: FootLock) -> Motion {
+    let skel = Skeleton::get();
+    let mesh = BodyMesh::get();
+    let mut out = m.clone();
+    for leg in LEGS {
+        let toe = mesh.toe_tip(leg[3]);
+        let track: Vec<Vec3> = (0..m.len()).map(|f| mesh.skin_vertex(skel, &out.pose(skel, f), toe)).collect();
+        let offsets = corrections(&track, floor, params);
+        for (f, o) in offsets.iter().enumerate() {
+            if o.length_squared() > 1e-10 {
+                move_foot(skel, &mut out.rotations[f], out.root[f], leg, *o);
+            }
+        }
+    }
+    out
+}
+
+/// Per frame, how far the foot should move: to the contact's pinned point inside a contact,
+/// fading to nothing outside.
+fn corrections(track: &[Vec3], floor: f32, params: FootLock) -> Vec<Vec3> {
+    let n = track.len();
+    let planted: Vec<bool> = track.iter().map(|p| p.y - floor < params.height).collect();
+    let mut offsets = vec![Vec3::ZERO; n];
+    let mut runs = Vec::new();
+    let mut f = 0;
+    while f < n {
+        if !planted[f] {
+            f += 1;
+            continue;
+        }
+        let start = f;
+        while f < n && planted[f] {
+            f += 1;
+        }
+        runs.push(start..f);
+    }
+    for run in &runs {
+        let pin = run.clone().map(|i| track[i].with_y(0.0)).sum::<Vec3>() / run.len() as f32;
+        for i in run.clone() {
+            let lift = (floor - track[i].y).max(0.0);
+            offsets[i] = (pin - track[i].with_y(0.0)) + Vec3::Y * lift;
+        }
+    }
+    // Fade between contacts: linearly from one contact's edge to the next's where they are
+    // close, else down to zero within `blend` frames of each.
+    let b = params.blend as f32 + 1.0;
+    for w in 0..=runs.len() {
+        let prev = w.checked_sub(1).map(|k| (runs[k].end - 1, offsets[runs[k].end - 1]));
+        let next = runs.get(w).map(|r| (r.start, offsets[r.start]));
+        let (lo, hi) = (prev.map_or(0, |p| p.0 + 1), next.map_or(n, |q| q.0));
+        for i in lo..hi {
+            offsets[i] = match (prev, next) {
+                (Some((a, oa)), Some((c, oc))) if (c - a) as f32 <= 2.0 * b => oa.lerp(oc, (i - a) as f32 / (c - a) as f32),
+                _ => {
+                    let fa = prev.map_or(Vec3::ZERO, |(a, oa)| oa * (1.0 - (i - a) as f32 / b).max(0.0));
+                    let fc = next.map_or(Vec3::ZERO, |(c, oc)| oc * (1.0 - (c - i) as f32 / b).max(0.0));
+                    fa + fc
+                }
+            };
+        }
+    }
+    offsets
+}
+
+/// Two-bone IK: turn hip and knee so that the ankle moves by `offset`, and keep the ankle's
+/// world orientation (the foot moves without turning).
+fn move_foot(skel: &Skeleton, local: &mut [Quat; JOINTS], root: Vec3, [hip, knee, ankle, _]: [usize; 4], offset: Vec3) {
+    let pose = skel.fk(root, local);
+    let (a, b, c) = (pose.positions[hip], pose.positions[knee], pose.positions[ankle]);
+    let target = c + offset;
+    let (lab, lcb) = (a.distance(b), b.distance(c));
+    let lat = a.distance(target).clamp(1e-4, lab + lcb - 1e-4);
+    let angle = |u: Vec3, v: Vec3| u.normalize_or_zero().dot(v.normalize_or_zero()).clamp(-1.0, 1.0).acos();
+    let ac_ab_0 = angle(c - a, b - a);
+    let ba_bc_0 = angle(a - b, c - b);
+    let ac_at_0 = angle(c - a, target - a);
+    let ac_ab_1 = ((lcb * lcb - lab * lab - lat * lat) / (-2.0 * lab * lat)).clamp(-1.0, 1.0).acos();
+    let ba_bc_1 = ((lat * lat - lab * lab - lcb * lcb) / (-2.0 * lab * lcb)).clamp(-1.0, 1.0).acos();
+    // The knee bends about the axis normal to the leg's plane; a straight leg has none, so it
+    // bends about the hip's own left-right axis.
+    let bend = (c - a).cross(b - a);
+    let axis0 = if bend.length() > 1e-6 { bend.normalize() } else { pose.rotations[hip] * Vec3::X };
+    let swing = (c - a).cross(target - a);
+    let axis1 = if swing.length() > 1e-9 { swing.normalize() } else { Vec3::Y };
+    let r0 = Quat::from_axis_angle(axis0, ac_ab_1 - ac_ab_0);
+    let r1 = Quat::from_axis_angle(axis0, ba_bc_1 - ba_bc_0);
+    let r2 = Quat::from_axis_angle(axis1, ac_at_0);
+    let hip_world = (r2 * r0 * pose.rotations[hip]).normalize();
+    let knee_world = (r2 * r1 * r0 * pose.rotations[knee]).normalize();
+    let parent = pose.rotations[crate::body::joints::PARENTS[hip] as usize];
+    local[hip] = (parent.inverse() * hip_world).normalize();
+    local[knee] = (hip_world.inverse() * knee_world).normalize();
+    local[ankle] = (knee_world.inverse() * pose.rotations[ankle]).normalize();
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn standing() -> Motion {
+        let skel = Skeleton::get();
+        let mut m = Motion::new(30.0);
+        // Knees a little bent, the pelvis low enough that the toes touch the floor.
+        let mut rot = [Quat::IDENTITY; JOINTS];
+        for (hip, knee) in [(1, 4), (2, 5)] {
+            rot[hip] = Quat::from_rotation_x(-0.2);
+            rot[knee] = Quat::from_rotation_x(0.4);
+        }
+        let pose = skel.fk(Vec3::ZERO, &rot);
+        let mesh = BodyMesh::get();
+        let low = mesh.skin_vertex(skel, &pose, mesh.toe_tip(11)).y;
+        for i in 0..20 {
+            // The whole body drifts forward 1 cm per frame: a sliding stance.
+            m.push(Vec3::new(0.0, -low, i as f32 * 0.01), rot);
+        }
+        m
+    }
+
+    #[test]
+    fn a_sliding_planted_foot_is_pinned_and_the_leg_follows() {
+        let m = standing();
+        let skel = Skeleton::get();
+        let mesh = BodyMesh::get();
+        let toe = mesh.toe_tip(11);
+        let before: Vec<Vec3> = (0..m.len()).map(|f| mesh.skin_vertex(skel, &m.pose(skel, f), toe)).collect();
+        assert!(before[0].distance(before[19]) > 0.18);
+        let locked = lock_feet(&m, 0.0, FootLock::default());
+        let after: Vec<Vec3> = (0..m.len()).map(|f| mesh.skin_vertex(skel, &locked.pose(skel, f), toe)).collect();
+        for p in &after {
+            assert!(p.with_y(0.0).distance(after[0].with_y(0.0)) < 2e-3, "{p} vs {}", after[0]);
+            assert!(p.y > -1e-3);
+        }
+        // The pelvis stays; the foot keeps its orientation.
+        for f in 0..m.len() {
+            assert_eq!(locked.root[f], m.root[f]);
+            let (a, b) = (m.pose(skel, f).rotations[8], locked.pose(skel, f).rotations[8]);
+            assert!(a.dot(b).abs() > 1.0 - 1e-5);
+        }
+    }
+
+    #[test]
+    fn a_foot_in_the_air_is_left_alone() {
+        let mut m = standing();
+        for r in &mut m.root {
+            r.y += 0.2;
+        }
+        let locked = lock_feet(&m, 0.0, FootLock::default());
+        for f in 0..m.len() {
+            for j in 0..JOINTS {
+                assert!(locked.rotations[f][j].dot(m.rotations[f][j]).abs() > 1.0 - 1e-6);
+            }
+        }
+    }
+}
