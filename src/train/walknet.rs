@@ -50,6 +50,13 @@ pub struct State {
     /// How windows are canonicalized: "clip-end" (paper) or "goal-ahead" (see the module doc).
     #[serde(default = "clip_end")]
     pub goals: String,
+    /// The loss: "uniform" L2 (paper) or "weighted" (see [`loss_weights`]).
+    #[serde(default = "uniform")]
+    pub loss: String,
+}
+
+fn uniform() -> String {
+    "uniform".into()
 }
 
 fn clip_end() -> String {
@@ -64,6 +71,7 @@ pub struct Trainer {
     rng: u64,
     device: Device,
     input_noise: f32,
+    weights: Tensor,
     /// Normalization of the features, measured on goal-canonicalized training windows when a
     /// run starts (the cache's own statistics are of clips canonicalized to their end, whose
     /// root positions span the whole clip), then kept in the checkpoint.
@@ -78,6 +86,36 @@ fn next(rng: &mut u64) -> u64 {
     *rng
 }
 
+/// Weights of the L2 loss per output frame and feature, `[K, 219]`, with mean 1.
+///
+/// Plain L2 over the 219 normalized features makes the root translation 3 features of 219:
+/// an error of a third of a standard deviation in where the body is costs almost nothing,
+/// and at run time it is centimetres of the whole body shaking from frame to frame. So the
+/// root translation weighs 20× (height 10×), the root orientation 5×, the legs 2×. Frames are
+/// weighted towards the near future (1 + 4·e^(−t/6)), because stride-1 generation keeps the
+/// first frame of each forecast and blends only the next few.
+pub fn loss_weights(frames: usize, device: &Device) -> Result<Tensor> {
+    let mut feature = [1.0f32; FEATURES];
+    feature[0] = 20.0;
+    feature[2] = 20.0;
+    feature[1] = 10.0;
+    for f in feature.iter_mut().skip(3).take(9) {
+        *f = 5.0;
+    }
+    for j in [1, 2, 4, 5, 7, 8, 10, 11] {
+        for f in feature.iter_mut().skip(3 + 9 * j).take(9) {
+            *f = 2.0;
+        }
+    }
+    let mut w = Vec::with_capacity(frames * FEATURES);
+    for t in 0..frames {
+        let frame = 1.0 + 4.0 * (-(t as f32) / 6.0).exp();
+        w.extend(feature.iter().map(|f| f * frame));
+    }
+    let mean = w.iter().sum::<f32>() / w.len() as f32;
+    Tensor::from_vec(w.into_iter().map(|x| x / mean).collect::<Vec<_>>(), (frames, FEATURES), device)
+}
+
 impl Trainer {
     /// A fresh model, or the checkpoint in `opts.dir` if one is there with the same config.
     pub fn new(opts: &Options, ds: &Dataset) -> Result<Trainer> {
@@ -86,7 +124,7 @@ impl Trainer {
         let net = WalkNet::new(opts.config, VarBuilder::from_varmap(&varmap, DType::F32, &device))?;
         let vars: Vec<_> = varmap.data().lock().unwrap().iter().map(|(k, v)| (k.clone(), v.clone())).collect();
         let mut adam = Adam::new(vars, opts.lr)?;
-        let mut state = State { step: 0, config: opts.config, lr: opts.lr, batch: opts.batch, train_loss: f32::NAN, val_loss: None, best_val_loss: None, goals: "goal-ahead".into() };
+        let mut state = State { step: 0, config: opts.config, lr: opts.lr, batch: opts.batch, train_loss: f32::NAN, val_loss: None, best_val_loss: None, goals: "goal-ahead".into(), loss: "weighted".into() };
         let state_path = opts.dir.join("state.json");
         let mut stats = None;
         if let Ok(text) = std::fs::read_to_string(&state_path) {
@@ -99,15 +137,17 @@ impl Trainer {
             adam.load_state(&moments, saved.step);
             stats = Some(candle_core::safetensors::load(opts.dir.join("stats.safetensors"), &device)?);
             state = State { lr: opts.lr, batch: opts.batch, ..saved };
-            if state.goals != "goal-ahead" {
-                // Validation changes meaning with the goals; the old best is not comparable.
+            if state.goals != "goal-ahead" || state.loss != "weighted" {
+                // Validation changes meaning with the goals and the loss; the old best is
+                // not comparable.
                 state.goals = "goal-ahead".into();
+                state.loss = "weighted".into();
                 state.best_val_loss = None;
             }
         }
         adam.lr = opts.lr;
         let rng = opts.seed.max(1) ^ (state.step.wrapping_mul(0x9E37_79B9_7F4A_7C15)).max(1);
-        let mut t = Trainer { net, varmap, adam, rng, state, device, input_noise: opts.input_noise, mean: vec![0.0; FEATURES], std: vec![1.0; FEATURES] };
+        let mut t = Trainer { net, varmap, adam, rng, state, device: device.clone(), input_noise: opts.input_noise, mean: vec![0.0; FEATURES], std: vec![1.0; FEATURES], weights: loss_weights(opts.config.frames, &device)? };
         match stats {
             Some(s) => {
                 t.mean = s["mean"].to_vec1()?;
@@ -208,8 +248,9 @@ impl Trainer {
         Ok((input, t.narrow(1, k, k)?))
     }
 
+    /// Weighted L2 on normalized features (see [`loss_weights`]).
     pub fn loss(&self, input: &Tensor, target: &Tensor) -> Result<Tensor> {
-        (self.net.forward(input)? - target)?.sqr()?.mean_all()
+        (self.net.forward(input)? - target)?.sqr()?.broadcast_mul(&self.weights)?.mean_all()
     }
 
     /// One step; returns the loss and how many variables received a gradient.
