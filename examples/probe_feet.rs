@@ -36,6 +36,20 @@ fn main() {
     let v = choreo::eval::right_toe_vertex(mesh);
     bands("mocap  ", &choreo::eval::vertex_track(&m, mesh, skel, v));
     bands("walknet", &choreo::eval::vertex_track(&w, mesh, skel, v));
+    // Teacher forcing: real windows of the clip, the goal 35 frames past each window's end.
+    let mut errs = Vec::new();
+    for s0 in (0..m.len().saturating_sub(30 + 36)).step_by(10) {
+        let window = choreo::motion::Motion { fps: 30.0, root: m.root[s0..s0 + 30].to_vec(), rotations: m.rotations[s0..s0 + 30].to_vec() };
+        let g = s0 + 29 + 35;
+        let goal = Goal { position: m.root[g].with_y(0.0), tangent: m.rotations[g][0] * Vec3::Z };
+        let f = model.forecast(&window, &goal).unwrap();
+        let (root, rot) = choreo::motion::features::decode_frame(&f[0]);
+        let truth = m.pose(skel, s0 + 30);
+        let pred = skel.fk(root, &rot);
+        errs.push((root.distance(m.root[s0 + 30]), pred.positions[11].distance(truth.positions[11]), m.root[s0 + 30].distance(m.root[s0 + 29])));
+    }
+    let n = errs.len() as f32;
+    println!("teacher-forced next frame over {} windows: root error {:.3} m, right toe joint error {:.3} m (true root step {:.3} m)", errs.len(), errs.iter().map(|e| e.0).sum::<f32>() / n, errs.iter().map(|e| e.1).sum::<f32>() / n, errs.iter().map(|e| e.2).sum::<f32>() / n);
     let pelvis = |m: &choreo::motion::Motion| m.root.iter().map(|r| r.y).sum::<f32>() / m.len() as f32;
     println!("mean pelvis height: mocap {:.3} walknet {:.3}", pelvis(&m), pelvis(&w));
     let speed = |m: &choreo::motion::Motion| m.root.first().unwrap().with_y(0.0).distance(m.root.last().unwrap().with_y(0.0)) / m.duration();

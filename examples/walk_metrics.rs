@@ -32,11 +32,11 @@ fn params() -> WalkParams {
 
 /// Walk `goals` from a seed placed at `start` facing the first goal; with `LOCK=1`, feet
 /// pinned by the contact pass.
-fn walk(model: &WalkModel, start: Vec3, goals: &[Goal]) -> (Motion, usize) {
+fn walk(model: &WalkModel, start: Vec3, goals: &[Goal], floor: f32) -> (Motion, usize) {
     let seed = place_seed(&choreo::engine::run::seed_walk(), start, goals[0].tangent);
     let (m, reached) = follow(model, &seed, goals, params()).expect("the network runs");
     if std::env::var("LOCK").is_ok_and(|v| v == "1") {
-        (choreo::engine::contact::lock_feet(&m, 0.0, Default::default()), reached)
+        (choreo::engine::contact::lock_feet(&m, floor, Default::default()), reached)
     } else {
         (m, reached)
     }
@@ -62,7 +62,7 @@ fn scene_walks(model: &WalkModel, name: &str, scene: &Scene, paths: usize, rng: 
         }
         let Ok(w) = nav::plan_walk(&grid, scene, a, &[], &Destination::Point(b), |_, _| None) else { continue };
         let goals = &w.route.goals;
-        let (m, reached) = walk(model, a, goals);
+        let (m, reached) = walk(model, a, goals, scene.floor_height);
         let metrics = evaluate(&m, scene.floor_height, Some(&w.route.points), Some(w.end), Some(&grid));
         println!("  {name} path {}: {:.1} m, {} goals, reached {reached}/{}", rows.len() + 1, w.route.length, goals.len(), goals.len());
         rows.push(Row { length: w.route.length, reached: reached == goals.len(), m: metrics });
@@ -133,7 +133,7 @@ fn long_loop(model: &WalkModel, metres: f32) {
     let (goals, per_lap) = loop_goals(metres);
     let start = goals.last().unwrap().position;
     let t = Instant::now();
-    let (m, reached) = walk(model, start, &goals);
+    let (m, reached) = walk(model, start, &goals, 0.0);
     let took = t.elapsed().as_secs_f64();
     let walked: f32 = m.root.windows(2).map(|w| w[0].with_y(0.0).distance(w[1].with_y(0.0))).sum();
     println!("\n200 m loop: {} goals ({} laps of {per_lap}), reached {reached}; walked {walked:.0} m in {:.0} s of motion, {took:.0} s to generate", goals.len(), goals.len() / per_lap, m.duration());

@@ -46,7 +46,7 @@ struct WalkEnd {
     goal_error: f32,
 }
 
-pub fn script(plan: &crate::plan::Plan, scene: &crate::scene::Scene, weights: Option<&Path>, json: bool) -> ExitCode {
+pub fn script(plan: &crate::plan::Plan, scene: &crate::scene::Scene, weights: Option<&Path>, params: crate::engine::run::EngineParams, json: bool) -> ExitCode {
     let model = match super::run_cli::load_model(weights) {
         Ok(m) => m,
         Err(e) => {
@@ -54,7 +54,7 @@ pub fn script(plan: &crate::plan::Plan, scene: &crate::scene::Scene, weights: Op
             return ExitCode::from(1);
         }
     };
-    let done = match crate::engine::run::run(plan, &model, crate::engine::walk::WalkParams::default()) {
+    let done = match crate::engine::run::run(plan, &model, params) {
         Ok(p) => p,
         Err(e) => {
             eprintln!("error: {e}");

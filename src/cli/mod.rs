@@ -73,6 +73,30 @@ struct Common {
     format: Format,
 }
 
+/// How the engine runs (`choreo run`, `choreo eval SCRIPT`).
+#[derive(clap::Args)]
+struct EngineArgs {
+    /// Leave the network's foot contacts as they are (no pinning of planted feet).
+    #[arg(long)]
+    no_foot_lock: bool,
+    /// Metres from the next goal at which the walk switches to the one after.
+    #[arg(long, default_value_t = crate::engine::walk::WalkParams::default().switch_radius)]
+    switch_radius: f32,
+    /// Blend of WalkNet's overlapping forecasts, in frames (0: keep each call's first frame).
+    #[arg(long, default_value_t = crate::engine::walk::WalkParams::default().blend)]
+    blend: f32,
+}
+
+impl EngineArgs {
+    fn params(&self) -> crate::engine::run::EngineParams {
+        let d = crate::engine::run::EngineParams::default();
+        crate::engine::run::EngineParams {
+            walk: crate::engine::walk::WalkParams { switch_radius: self.switch_radius, blend: self.blend, ..d.walk },
+            foot_lock: if self.no_foot_lock { None } else { d.foot_lock },
+        }
+    }
+}
+
 #[derive(Subcommand)]
 enum Command {
     /// Check a script against its scene; print only diagnostics (exit 1 on errors).
@@ -99,6 +123,8 @@ enum Command {
         /// assets/models/walknet.safetensors).
         #[arg(long)]
         walknet: Option<PathBuf>,
+        #[command(flatten)]
+        engine: EngineArgs,
     },
     /// Convert one motion clip (BVH, ASF/AMC, AMASS .npz; gzip or not) to our skeleton and
     /// write it (.usda, .bvh, .npz, .html).
@@ -119,6 +145,8 @@ enum Command {
         /// For scripts: WalkNet weights (a checkpoint folder; default: the shipped ones).
         #[arg(long)]
         walknet: Option<PathBuf>,
+        #[command(flatten)]
+        engine: EngineArgs,
         #[arg(long)]
         scene: Option<PathBuf>,
         #[arg(long, value_enum)]
@@ -245,22 +273,22 @@ pub fn main() -> ExitCode {
             }
             ExitCode::SUCCESS
         }
-        Command::Run { common, output, seed, walknet } => {
+        Command::Run { common, output, seed, walknet, engine } => {
             let out = compile(&common);
             report(&out, common.format);
             let Some(plan) = &out.plan else { return exit(&out) };
             let output = output.unwrap_or_else(|| common.script.with_extension("usda"));
             let seed = seed.unwrap_or(plan.seed);
             eprintln!("compiled: {} (seed {seed})", plan.summary());
-            run_cli::run(plan, walknet.as_deref(), &output, out.scene.as_ref())
+            run_cli::run(plan, walknet.as_deref(), &output, out.scene.as_ref(), engine.params())
         }
         Command::Bench { what: BenchCommand::Walknet { checkpoint, size, seconds } } => bench::walknet(checkpoint.as_deref(), &size, seconds),
-        Command::Eval { file, scene, up, format, walknet } if file.extension().is_some_and(|e| e == "choreo") => {
+        Command::Eval { file, scene, up, format, walknet, engine } if file.extension().is_some_and(|e| e == "choreo") => {
             let common = Common { script: file, scene, up, format };
             let out = compile(&common);
             report(&out, Format::Human);
             let (Some(plan), Some(scene)) = (&out.plan, &out.scene) else { return exit(&out) };
-            eval_cli::script(plan, scene, walknet.as_deref(), format == Format::Json)
+            eval_cli::script(plan, scene, walknet.as_deref(), engine.params(), format == Format::Json)
         }
         Command::Eval { file, scene, up, format, .. } => eval_cli::run(&file, scene.as_deref(), up.map(Into::into), format == Format::Json),
         Command::Convert { clip, output, up } => convert::run(&clip, &output, matches!(up, Up::Z)),

@@ -3,7 +3,8 @@
 use super::write_atomically;
 use crate::body::mesh::BodyMesh;
 use crate::engine::run::run as run_plan;
-use crate::engine::walk::{WalkModel, WalkParams};
+use crate::engine::run::EngineParams;
+use crate::engine::walk::WalkModel;
 use crate::export::{self, Take};
 use crate::plan::Plan;
 use crate::scene::Scene;
@@ -18,7 +19,7 @@ pub fn load_model(weights: Option<&Path>) -> Result<WalkModel, String> {
     }
 }
 
-pub fn run(plan: &Plan, weights: Option<&Path>, output: &Path, scene: Option<&Scene>) -> ExitCode {
+pub fn run(plan: &Plan, weights: Option<&Path>, output: &Path, scene: Option<&Scene>, params: EngineParams) -> ExitCode {
     if !export::writable(output) {
         eprintln!("error: `{}`: choreo writes .usda, .bvh, .npz and .html", output.display());
         return ExitCode::from(1);
@@ -31,7 +32,7 @@ pub fn run(plan: &Plan, weights: Option<&Path>, output: &Path, scene: Option<&Sc
         }
     };
     let t = std::time::Instant::now();
-    let motion = match run_plan(plan, &model, WalkParams::default()) {
+    let motion = match run_plan(plan, &model, params) {
         Ok(p) => p.motion,
         Err(e) => {
             eprintln!("error: {e}; nothing was written to `{}`", output.display());

@@ -2,6 +2,7 @@
 //! a seed walk placed at the start. Actions and waits need TransNet (transitions into and out
 //! of anchor poses), which is not built yet: a plan with them is refused, not faked.
 
+use super::contact::{lock_feet, FootLock};
 use super::walk::{follow, place_seed, WalkModel, WalkParams};
 use crate::motion::Motion;
 use crate::nav::Goal;
@@ -38,7 +39,21 @@ pub struct Segment {
     pub frames: std::ops::Range<usize>,
 }
 
-pub fn run(plan: &Plan, model: &WalkModel, params: WalkParams) -> Result<Performance, EngineError> {
+/// How the engine runs: the walking parameters, and the foot contact pass (`None`: the
+/// network's frames as they are).
+#[derive(Clone, Copy, Debug)]
+pub struct EngineParams {
+    pub walk: WalkParams,
+    pub foot_lock: Option<FootLock>,
+}
+
+impl Default for EngineParams {
+    fn default() -> Self {
+        EngineParams { walk: WalkParams::default(), foot_lock: Some(FootLock::default()) }
+    }
+}
+
+pub fn run(plan: &Plan, model: &WalkModel, params: EngineParams) -> Result<Performance, EngineError> {
     // Refuse before spending any time on the walks.
     for step in &plan.steps {
         match step {
@@ -57,7 +72,7 @@ pub fn run(plan: &Plan, model: &WalkModel, params: WalkParams) -> Result<Perform
         match step {
             Step::Walk(w) => {
                 let goals = walking_goals(w);
-                let (m, reached) = follow(model, &all, &goals, params)?;
+                let (m, reached) = follow(model, &all, &goals, params.walk)?;
                 segments.push(Segment { line: w.line, frames: all.len() - k..all.len() - k + m.len() });
                 all.root.extend(m.root);
                 all.rotations.extend(m.rotations);
@@ -69,7 +84,11 @@ pub fn run(plan: &Plan, model: &WalkModel, params: WalkParams) -> Result<Perform
             Step::Wait(w) => return Err(EngineError::NotBuilt { line: w.line, what: "`wait`".into() }),
         }
     }
-    Ok(Performance { motion: Motion { fps: all.fps, root: all.root[k..].to_vec(), rotations: all.rotations[k..].to_vec() }, segments })
+    let mut motion = Motion { fps: all.fps, root: all.root[k..].to_vec(), rotations: all.rotations[k..].to_vec() };
+    if let Some(lock) = params.foot_lock {
+        motion = lock_feet(&motion, plan.scene.floor_height, lock);
+    }
+    Ok(Performance { motion, segments })
 }
 
 /// The goals WalkNet follows for a walk. The plan's last goal faces the way the body should end

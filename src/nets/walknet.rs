@@ -23,15 +23,21 @@ pub struct WalkNetConfig {
     /// the same error is a fraction of one step.
     #[serde(default)]
     pub residual: bool,
+    /// With `residual`: the root's horizontal position is predicted as a change from where
+    /// its velocity over the last five input frames would carry it. Finding a velocity means
+    /// subtracting two tokens' positions to a hundredth of their spread, which attention does
+    /// badly; measured, the network's next-frame root error was twice a whole step without it.
+    #[serde(default)]
+    pub extrapolate_root: bool,
 }
 
 impl WalkNetConfig {
     /// The paper's: 3 layers, 8 heads, width 512.
-    pub const PAPER: WalkNetConfig = WalkNetConfig { frames: 30, d_model: 512, heads: 8, layers: 3, ff: 1024, residual: true };
+    pub const PAPER: WalkNetConfig = WalkNetConfig { frames: 30, d_model: 512, heads: 8, layers: 3, ff: 1024, residual: true, extrapolate_root: true };
     /// What trains on two CPU cores (DESIGN.md: width 256 runs ≈3× faster than 512).
-    pub const SMALL: WalkNetConfig = WalkNetConfig { frames: 30, d_model: 256, heads: 8, layers: 3, ff: 512, residual: true };
+    pub const SMALL: WalkNetConfig = WalkNetConfig { frames: 30, d_model: 256, heads: 8, layers: 3, ff: 512, residual: true, extrapolate_root: true };
     /// For tests.
-    pub const TINY: WalkNetConfig = WalkNetConfig { frames: 30, d_model: 32, heads: 4, layers: 1, ff: 64, residual: true };
+    pub const TINY: WalkNetConfig = WalkNetConfig { frames: 30, d_model: 32, heads: 4, layers: 1, ff: 64, residual: true, extrapolate_root: true };
 
     /// Multiply–adds of one forward pass over one window, ×2 for FLOPs.
     pub fn flops(&self) -> u64 {
@@ -71,11 +77,22 @@ impl WalkNet {
             h = l.forward(&h)?;
         }
         let y = self.output.forward(&self.norm.forward(&h)?)?;
-        if self.config.residual {
-            let last = x.narrow(1, self.config.frames - 1, 1)?;
-            y.broadcast_add(&last)
-        } else {
-            Ok(y)
+        if !self.config.residual {
+            return Ok(y);
         }
+        let k = self.config.frames;
+        let last = x.narrow(1, k - 1, 1)?;
+        let y = y.broadcast_add(&last)?;
+        if !self.config.extrapolate_root || k < 6 {
+            return Ok(y);
+        }
+        // Velocity per frame of root x and z (features 0 and 2), times 1..=K frames ahead.
+        let velocity = ((&last - x.narrow(1, k - 6, 1)?)? / 5.0)?;
+        let mut mask = vec![0f32; FEATURES];
+        mask[0] = 1.0;
+        mask[2] = 1.0;
+        let mask = Tensor::from_vec(mask, (1, 1, FEATURES), x.device())?;
+        let ahead = Tensor::arange(1u32, k as u32 + 1, x.device())?.to_dtype(x.dtype())?.reshape((1, k, 1))?;
+        y + velocity.broadcast_mul(&mask)?.broadcast_mul(&ahead)?
     }
 }
