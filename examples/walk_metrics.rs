@@ -2,7 +2,8 @@
 //! house and across a large generated hall (`common/room.rs`), and a 200 m loop.
 //!
 //! `cargo run --release --example walk_metrics -- [CHECKPOINT_DIR] [--paths N] [--seed S] [--loop-m M]`
-//! Environment: `BLEND`, `SWITCH` override the engine's parameters.
+//! Environment: `BLEND`, `SWITCH`, `STRIDE`, `SMOOTH`, `LOCK` override the engine's
+//! parameters, `SPACING` the distance between goals along a path.
 #[path = "common/room.rs"]
 mod room;
 
@@ -27,15 +28,17 @@ impl Rng {
 fn params() -> WalkParams {
     let env = |k: &str| std::env::var(k).ok().and_then(|v| v.parse::<f32>().ok());
     let d = WalkParams::default();
-    WalkParams { switch_radius: env("SWITCH").unwrap_or(d.switch_radius), blend: env("BLEND").unwrap_or(d.blend), ..d }
+    WalkParams { switch_radius: env("SWITCH").unwrap_or(d.switch_radius), blend: env("BLEND").unwrap_or(d.blend), stride: env("STRIDE").map_or(d.stride, |s| s as usize), ..d }
 }
 
-/// Walk `goals` from a seed placed at `start` facing the first goal; with `LOCK=1`, feet
-/// pinned by the contact pass.
+/// Walk `goals` from a seed placed at `start` facing the first goal, then the engine's passes:
+/// smoothing (σ `SMOOTH` frames, default the engine's) and the contact pass (`LOCK=0`: off).
 fn walk(model: &WalkModel, start: Vec3, goals: &[Goal], floor: f32) -> (Motion, usize) {
     let seed = place_seed(&choreo::engine::run::seed_walk(), start, goals[0].tangent);
     let (m, reached) = follow(model, &seed, goals, params()).expect("the network runs");
-    if std::env::var("LOCK").is_ok_and(|v| v == "1") {
+    let sigma = std::env::var("SMOOTH").ok().and_then(|v| v.parse().ok()).unwrap_or(choreo::engine::run::DEFAULT_SMOOTHING);
+    let m = choreo::engine::smooth::smooth(&m, sigma);
+    if std::env::var("LOCK").map_or(true, |v| v != "0") {
         (choreo::engine::contact::lock_feet(&m, floor, Default::default()), reached)
     } else {
         (m, reached)
@@ -49,7 +52,9 @@ struct Row {
 }
 
 fn scene_walks(model: &WalkModel, name: &str, scene: &Scene, paths: usize, rng: &mut Rng) -> Vec<Row> {
-    let grid = Grid::build(scene, NavConfig::default());
+    let spacing = std::env::var("SPACING").ok().and_then(|v| v.parse().ok()).unwrap_or(NavConfig::default().goal_spacing);
+    let radius = std::env::var("RADIUS").ok().and_then(|v| v.parse().ok()).unwrap_or(NavConfig::default().body_radius);
+    let grid = Grid::build(scene, NavConfig { goal_spacing: spacing, body_radius: radius, ..NavConfig::default() });
     let free: Vec<_> = grid.free_cells().collect();
     let mut rows = Vec::new();
     let mut tries = 0;
@@ -65,6 +70,24 @@ fn scene_walks(model: &WalkModel, name: &str, scene: &Scene, paths: usize, rng: 
         let (m, reached) = walk(model, a, goals, scene.floor_height);
         let metrics = evaluate(&m, scene.floor_height, Some(&w.route.points), Some(w.end), Some(&grid));
         println!("  {name} path {}: {:.1} m, {} goals, reached {reached}/{}", rows.len() + 1, w.route.length, goals.len(), goals.len());
+        if std::env::var("DEBUG").is_ok() {
+            let last = goals.last().unwrap();
+            let prev = &goals[goals.len().saturating_sub(2)];
+            let skel = choreo::body::Skeleton::get();
+            let mut hits = std::collections::BTreeMap::<(usize, String), usize>::new();
+            for p in m.positions(skel) {
+                for (j, q) in p.iter().enumerate() {
+                    if grid.is_inside(*q) {
+                        if let Some(i) = grid.index(grid.cell_of(*q)) {
+                            let owner = scene.objects.get(grid.owner[i] as usize).map_or("?".to_string(), |o| o.instance.clone());
+                            *hits.entry((j, owner)).or_default() += 1;
+                        }
+                    }
+                }
+            }
+            println!("    joints in blocked cells: {hits:?}");
+            println!("    end {:?} last goal {:?} (tangent {:?}) previous goal {:?}; walk ends at {:?}", w.end, last.position, last.tangent, prev.position, m.root.last().unwrap());
+        }
         rows.push(Row { length: w.route.length, reached: reached == goals.len(), m: metrics });
     }
     rows

@@ -1,22 +1,23 @@
 //! `choreo bench walknet`: time per generated frame and real-time factor of a 60 s walk, next
-//! to the FLOP count of one WalkNet call. With no checkpoint the weights are random, which
-//! costs the same.
+//! to the FLOP count of one WalkNet call: the engine's whole walk (network, smoothing, foot
+//! contacts). The shipped weights by default; `--size` times random weights of a size.
 
-use crate::engine::walk::{place_seed, WalkModel};
+use crate::engine::walk::{follow, place_seed, WalkModel};
 use crate::nav::Goal;
 use crate::nets::walknet::WalkNetConfig;
-use glam::{Quat, Vec3};
+use glam::Vec3;
 use std::path::Path;
 use std::process::ExitCode;
 
-pub fn walknet(checkpoint: Option<&Path>, size: &str, seconds: f32) -> ExitCode {
-    let model = match checkpoint {
-        Some(dir) => WalkModel::load(dir),
-        None => WalkModel::untrained(match size {
+pub fn walknet(checkpoint: Option<&Path>, size: Option<&str>, seconds: f32) -> ExitCode {
+    let model = match (checkpoint, size) {
+        (Some(dir), _) => WalkModel::load(dir),
+        (None, Some(size)) => WalkModel::untrained(match size {
             "tiny" => WalkNetConfig::TINY,
             "paper" => WalkNetConfig::PAPER,
             _ => WalkNetConfig::SMALL,
         }),
+        (None, None) => WalkModel::shipped(),
     };
     let model = match model {
         Ok(m) => m,
@@ -25,38 +26,34 @@ pub fn walknet(checkpoint: Option<&Path>, size: &str, seconds: f32) -> ExitCode 
             return ExitCode::from(1);
         }
     };
-    let skel = crate::body::Skeleton::get();
-    let k = model.net.config.frames;
-    // A standing seed: the rest pose with arms down is irrelevant to timing.
-    let mut seed = crate::motion::Motion::new(30.0);
-    for i in 0..k {
-        seed.push(Vec3::new(0.0, skel.rest[0].y, i as f32 * 0.04), [Quat::IDENTITY; crate::body::JOINTS]);
-    }
-    let seed = place_seed(&seed, Vec3::ZERO, Vec3::Z);
-    let frames = (seconds * 30.0) as usize;
-    let goal = Goal { position: Vec3::new(0.0, 0.0, 1000.0), tangent: Vec3::Z };
-    let mut times = Vec::new();
+    // A straight walk of goals 1 m apart, long enough for `seconds` at a brisk pace; an
+    // untrained model stalls at its first goal after `max_frames_per_goal` frames, which
+    // times the same.
+    let seed = place_seed(&crate::engine::run::seed_walk(), Vec3::ZERO, Vec3::Z);
+    let goals: Vec<Goal> = (1..=(seconds * 1.5).ceil().max(1.0) as usize).map(|i| Goal { position: Vec3::new(0.0, 0.0, i as f32), tangent: Vec3::Z }).collect();
+    let params = crate::engine::run::EngineParams::default();
+    let mut runs = Vec::new();
     for _ in 0..3 {
-        let mut m = seed.clone();
         let t = std::time::Instant::now();
-        for _ in 0..frames {
-            match model.next_frame(&m, &goal) {
-                Ok((r, q)) => m.push(r, q),
-                Err(e) => {
-                    eprintln!("error: {e}");
-                    return ExitCode::from(1);
-                }
+        let (m, _) = match follow(&model, &seed, &goals, params.walk) {
+            Ok(r) => r,
+            Err(e) => {
+                eprintln!("error: {e}");
+                return ExitCode::from(1);
             }
-        }
-        times.push(t.elapsed().as_secs_f64());
+        };
+        let net = t.elapsed().as_secs_f64();
+        let smoothed = crate::engine::smooth::smooth(&m, params.smoothing);
+        let _ = params.foot_lock.map(|lock| crate::engine::contact::lock_feet(&smoothed, 0.0, lock));
+        runs.push((t.elapsed().as_secs_f64(), net, m.len()));
     }
-    times.sort_by(f64::total_cmp);
-    let median = times[1];
-    let per = median / frames as f64;
+    runs.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let (total, net, frames) = runs[1];
+    let per = total / frames as f64;
     let flops = model.net.config.flops();
     outln!(
-        "WalkNet {:?}: {frames} frames ({seconds} s of motion) in {median:.2} s (median of 3): {:.2} ms/frame, real-time ×{:.1}; {:.1} MFLOP per call ({:.2} GFLOP/s)",
-        model.net.config, per * 1e3, (1.0 / 30.0) / per, flops as f64 / 1e6, flops as f64 / per / 1e9
+        "WalkNet {:?}: {frames} frames ({:.1} s of motion) in {total:.2} s (median of 3; the network {net:.2} s, smoothing and foot contacts the rest): {:.2} ms/frame, real-time ×{:.1}; {:.1} MFLOP per call ({:.2} GFLOP/s)",
+        model.net.config, frames as f64 / 30.0, per * 1e3, (1.0 / 30.0) / per, flops as f64 / 1e6, flops as f64 / (net / frames as f64) / 1e9
     );
     ExitCode::SUCCESS
 }

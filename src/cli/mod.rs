@@ -79,6 +79,9 @@ struct EngineArgs {
     /// Leave the network's foot contacts as they are (no pinning of planted feet).
     #[arg(long)]
     no_foot_lock: bool,
+    /// σ in frames of the Gaussian that smooths the generated motion (0: the network's frames).
+    #[arg(long, default_value_t = crate::engine::run::DEFAULT_SMOOTHING)]
+    smoothing: f32,
     /// Metres from the next goal at which the walk switches to the one after.
     #[arg(long, default_value_t = crate::engine::walk::WalkParams::default().switch_radius)]
     switch_radius: f32,
@@ -92,6 +95,7 @@ impl EngineArgs {
         let d = crate::engine::run::EngineParams::default();
         crate::engine::run::EngineParams {
             walk: crate::engine::walk::WalkParams { switch_radius: self.switch_radius, blend: self.blend, ..d.walk },
+            smoothing: self.smoothing,
             foot_lock: if self.no_foot_lock { None } else { d.foot_lock },
         }
     }
@@ -212,11 +216,12 @@ enum DataCommand {
 enum BenchCommand {
     /// WalkNet: time per generated frame and real-time factor of a walk.
     Walknet {
-        /// A training checkpoint folder; without one, random weights of --size.
+        /// A training checkpoint folder (default: the shipped weights).
         #[arg(long)]
         checkpoint: Option<PathBuf>,
-        #[arg(long, default_value = "small")]
-        size: String,
+        /// Random weights of a size instead: tiny, small or paper.
+        #[arg(long)]
+        size: Option<String>,
         #[arg(long, default_value_t = 60.0)]
         seconds: f32,
     },
@@ -244,8 +249,15 @@ enum TrainCommand {
         #[arg(long, default_value_t = 250)]
         checkpoint_every: u64,
         /// Gaussian noise (in standard deviations of each feature) added to the input frames.
-        #[arg(long, default_value_t = 0.02)]
+        #[arg(long, default_value_t = 0.01)]
         input_noise: f32,
+        /// Predict each frame as a change from the last input frame (default: absolute
+        /// canonical frames, as the paper).
+        #[arg(long)]
+        residual: bool,
+        /// With --residual, also extrapolate the root by its last velocity.
+        #[arg(long)]
+        extrapolate_root: bool,
     },
 }
 
@@ -282,7 +294,7 @@ pub fn main() -> ExitCode {
             eprintln!("compiled: {} (seed {seed})", plan.summary());
             run_cli::run(plan, walknet.as_deref(), &output, out.scene.as_ref(), engine.params())
         }
-        Command::Bench { what: BenchCommand::Walknet { checkpoint, size, seconds } } => bench::walknet(checkpoint.as_deref(), &size, seconds),
+        Command::Bench { what: BenchCommand::Walknet { checkpoint, size, seconds } } => bench::walknet(checkpoint.as_deref(), size.as_deref(), seconds),
         Command::Eval { file, scene, up, format, walknet, engine } if file.extension().is_some_and(|e| e == "choreo") => {
             let common = Common { script: file, scene, up, format };
             let out = compile(&common);
@@ -309,8 +321,8 @@ pub fn main() -> ExitCode {
             if errors.is_empty() { ExitCode::SUCCESS } else { ExitCode::from(1) }
         }
         Command::Data { command: DataCommand::Build { dir, output } } => train_cli::build(&dir, &output),
-        Command::Train { net: TrainCommand::Walknet { data, size, steps, batch, lr, out, checkpoint_every, input_noise } } => {
-            train_cli::walknet(&data, &size, steps, batch, lr, &out, checkpoint_every, input_noise)
+        Command::Train { net: TrainCommand::Walknet { data, size, steps, batch, lr, out, checkpoint_every, input_noise, residual, extrapolate_root } } => {
+            train_cli::walknet(&data, &size, (residual, extrapolate_root), steps, batch, lr, &out, checkpoint_every, input_noise)
         }
         Command::Data { command: DataCommand::Body { glb, map, output } } => {
             let map: std::collections::HashMap<String, String> = match std::fs::read_to_string(&map)

@@ -33,7 +33,8 @@ pub fn build(dir: &Path, output: &Path) -> ExitCode {
     ExitCode::SUCCESS
 }
 
-pub fn walknet(data: &Path, size: &str, steps: u64, batch: usize, lr: f64, out: &Path, checkpoint_every: u64, input_noise: f32) -> ExitCode {
+#[allow(clippy::too_many_arguments)]
+pub fn walknet(data: &Path, size: &str, (residual, extrapolate_root): (bool, bool), steps: u64, batch: usize, lr: f64, out: &Path, checkpoint_every: u64, input_noise: f32) -> ExitCode {
     let config = match size {
         "tiny" => WalkNetConfig::TINY,
         "small" => WalkNetConfig::SMALL,
@@ -43,6 +44,7 @@ pub fn walknet(data: &Path, size: &str, steps: u64, batch: usize, lr: f64, out: 
             return ExitCode::from(1);
         }
     };
+    let config = WalkNetConfig { residual, extrapolate_root: residual && extrapolate_root, ..config };
     let ds = match Dataset::load(data) {
         Ok(d) => d,
         Err(e) => {

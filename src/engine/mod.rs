@@ -4,3 +4,4 @@
 pub mod run;
 pub mod walk;
 pub mod contact;
+pub mod smooth;

@@ -39,19 +39,24 @@ pub struct Segment {
     pub frames: std::ops::Range<usize>,
 }
 
-/// How the engine runs: the walking parameters, and the foot contact pass (`None`: the
-/// network's frames as they are).
+/// How the engine runs: the walking parameters, then the passes over the generated frames:
+/// temporal smoothing and the foot contact pass (`None`: feet as the network put them).
 #[derive(Clone, Copy, Debug)]
 pub struct EngineParams {
     pub walk: WalkParams,
+    /// σ, in frames, of the Gaussian that smooths the generated motion (`smooth`); 0: none.
+    pub smoothing: f32,
     pub foot_lock: Option<FootLock>,
 }
 
 impl Default for EngineParams {
     fn default() -> Self {
-        EngineParams { walk: WalkParams::default(), foot_lock: Some(FootLock::default()) }
+        EngineParams { walk: WalkParams::default(), smoothing: DEFAULT_SMOOTHING, foot_lock: Some(FootLock::default()) }
     }
 }
+
+/// σ of the smoothing, in frames (tuned with `examples/walk_metrics.rs`).
+pub const DEFAULT_SMOOTHING: f32 = 1.5;
 
 pub fn run(plan: &Plan, model: &WalkModel, params: EngineParams) -> Result<Performance, EngineError> {
     // Refuse before spending any time on the walks.
@@ -85,6 +90,7 @@ pub fn run(plan: &Plan, model: &WalkModel, params: EngineParams) -> Result<Perfo
         }
     }
     let mut motion = Motion { fps: all.fps, root: all.root[k..].to_vec(), rotations: all.rotations[k..].to_vec() };
+    motion = super::smooth::smooth(&motion, params.smoothing);
     if let Some(lock) = params.foot_lock {
         motion = lock_feet(&motion, plan.scene.floor_height, lock);
     }

@@ -27,11 +27,14 @@ pub struct WalkParams {
     /// Time constant, in frames of forecast horizon, of the blend of overlapping forecasts
     /// (module doc); 0 keeps each call's first frame only.
     pub blend: f32,
+    /// Frames kept from each forecast (the paper: 1). Frames are still blended where
+    /// forecasts overlap; a goal switch starts a new forecast at once.
+    pub stride: usize,
 }
 
 impl Default for WalkParams {
     fn default() -> Self {
-        WalkParams { switch_radius: 0.5, max_frames_per_goal: 150, blend: 0.0 }
+        WalkParams { switch_radius: 0.5, max_frames_per_goal: 150, blend: 0.0, stride: 1 }
     }
 }
 
@@ -150,9 +153,12 @@ impl WalkModel {
     }
 }
 
+/// How far past the last goal WalkNet is aimed (metres): a goal spacing.
+const FINAL_LOOKAHEAD: f32 = 1.0;
+
 /// How far past its closest approach to the final goal a walk goes before it is cut there
-/// (a few frames, so that noise in one frame does not end the walk early).
-const FINAL_OVERSHOOT: f32 = 0.05;
+/// (enough that the noise of a few frames does not end the walk early).
+const FINAL_OVERSHOOT: f32 = 0.25;
 
 /// Walk from a seed (at least K frames, already placed in the scene) through the goals.
 /// Returns the generated frames (without the seed) and how many goals were reached.
@@ -169,41 +175,53 @@ pub fn follow(model: &WalkModel, seed: &Motion, goals: &[Goal], params: WalkPara
     let mut weights = vec![0.0f32; k];
     // Nearest distance to the final goal so far, and the walk's length then.
     let mut closest = (f32::MAX, 0);
-    while reached < goals.len() {
+    let stride = params.stride.clamp(1, k);
+    'walk: while reached < goals.len() {
         let g = &goals[reached];
-        let forecast = model.forecast(&m, g)?;
+        // The walk ends at the last goal, but WalkNet aims a little past it: it walks through
+        // a goal well and has never learned to arrive at one (its goals are ahead of it).
+        let aim = if reached + 1 == goals.len() { Goal { position: g.position + g.tangent.with_y(0.0).normalize_or_zero() * FINAL_LOOKAHEAD, tangent: g.tangent } } else { g.clone() };
+        let forecast = model.forecast(&m, &aim)?;
         for (h, f) in forecast.iter().enumerate() {
-            let w = if params.blend > 0.0 { (-(h as f32) / params.blend).exp() } else if h == 0 { 1.0 } else { 0.0 };
+            let w = if params.blend > 0.0 { (-(h as f32) / params.blend).exp() } else if h < stride { 1.0 } else { 0.0 };
             for j in 0..FEATURES {
                 sums[h][j] += w * f[j];
             }
             weights[h] += w;
         }
-        let mean: Vec<f32> = sums[0].iter().map(|v| v / weights[0]).collect();
-        sums.remove(0);
-        sums.push([0.0; FEATURES]);
-        weights.remove(0);
-        weights.push(0.0);
-        let (root, rot) = decode_frame(&mean);
-        m.push(root, rot);
-        on_goal += 1;
-        let distance = root.with_y(0.0).distance(g.position.with_y(0.0));
-        if reached + 1 == goals.len() {
-            // The last goal is where the walk ends: walk on to the closest approach, and cut
-            // the walk at the frame nearest to the goal.
-            if distance < closest.0 {
-                closest = (distance, m.len());
-            } else if closest.0 < params.switch_radius && distance > closest.0 + FINAL_OVERSHOOT {
-                m.root.truncate(closest.1);
-                m.rotations.truncate(closest.1);
+        for _ in 0..stride {
+            let mean: Vec<f32> = sums[0].iter().map(|v| v / weights[0].max(1e-12)).collect();
+            sums.remove(0);
+            sums.push([0.0; FEATURES]);
+            weights.remove(0);
+            weights.push(0.0);
+            let (root, rot) = decode_frame(&mean);
+            m.push(root, rot);
+            on_goal += 1;
+            let distance = root.with_y(0.0).distance(goals[reached].position.with_y(0.0));
+            if reached + 1 == goals.len() {
+                // Judged on the mean of the last few frames: single frames are noisy.
+                let recent = &m.root[m.len() - 5..];
+                let distance = (recent.iter().sum::<glam::Vec3>() / 5.0).with_y(0.0).distance(goals[reached].position.with_y(0.0));
+                // The last goal is where the walk ends: walk on to the closest approach, and
+                // cut the walk at the frame nearest to the goal.
+                if distance < closest.0 {
+                    closest = (distance, m.len() - 2);
+                } else if closest.0 < params.switch_radius && distance > closest.0 + FINAL_OVERSHOOT {
+                    m.root.truncate(closest.1);
+                    m.rotations.truncate(closest.1);
+                    reached += 1;
+                    break 'walk;
+                }
+            } else if distance < params.switch_radius {
                 reached += 1;
+                on_goal = 0;
+                // A new goal: forecasts made for the old one no longer apply.
+                break;
             }
-        } else if distance < params.switch_radius {
-            reached += 1;
-            on_goal = 0;
-        }
-        if reached < goals.len() && on_goal >= params.max_frames_per_goal {
-            break;
+            if on_goal >= params.max_frames_per_goal {
+                break 'walk;
+            }
         }
     }
     let out = Motion { fps: m.fps, root: m.root[seed.len()..].to_vec(), rotations: m.rotations[seed.len()..].to_vec() };

@@ -22,7 +22,9 @@ pub struct Metrics {
     pub final_goal_error: Option<f32>,
     pub path_deviation_mean: Option<f32>,
     pub path_deviation_max: Option<f32>,
-    /// Frames with a joint inside geometry that blocks walking (feet on the floor excepted).
+    /// Frames with a joint inside geometry that blocks walking: over a blocked cell of the walking
+    /// grid and within the height of what blocks it (so feet on the floor and knees under a
+    /// table top do not count).
     pub penetrating_frames: Option<usize>,
     /// Mean jerk of the joints, m/s³.
     pub jitter: f32,
@@ -61,17 +63,7 @@ pub fn evaluate(m: &Motion, floor: f32, path: Option<&[Vec3]>, goal: Option<Vec3
         }
         _ => (None, None),
     };
-    let penetrating = grid.map(|g| {
-        positions
-            .iter()
-            .filter(|p| {
-                p.iter().any(|j| {
-                    let h = j.y - g.floor_height;
-                    h > crate::scene::surfaces::SLAB_LOW && h < crate::scene::surfaces::SLAB_HIGH && g.index(g.cell_of(*j)).is_some_and(|i| g.blocked[i])
-                })
-            })
-            .count()
-    });
+    let penetrating = grid.map(|g| positions.iter().filter(|p| p.iter().any(|j| g.is_inside(*j))).count());
     let fps = m.fps;
     let mut jerk = 0.0f64;
     let mut n = 0usize;

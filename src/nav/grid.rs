@@ -39,6 +39,10 @@ pub struct Grid {
     pub clearance: Vec<f32>,
     /// Which object blocks each blocked cell (the lowest there), for "what is in the way".
     pub owner: Vec<u32>,
+    /// Lowest and highest point of the blocking geometry over each blocked cell (of the
+    /// clipped triangles that touch it: an over-estimate), to tell a knee under a table top
+    /// from a knee inside a chair.
+    pub extent: Vec<[f32; 2]>,
 }
 
 const NO_OWNER: u32 = u32::MAX;
@@ -60,6 +64,7 @@ impl Grid {
             floor: vec![false; n],
             clearance: vec![0.0; n],
             owner: vec![NO_OWNER; n],
+            extent: vec![[f32::INFINITY, f32::NEG_INFINITY]; n],
         };
         let lo = scene.floor_height + SLAB_LOW;
         let hi = scene.floor_height + SLAB_HIGH;
@@ -76,8 +81,10 @@ impl Grid {
                 }
                 let poly = t.clip_to_slab(lo, hi);
                 if poly.len() >= 3 {
+                    let (bottom, top) = poly.iter().fold((f32::INFINITY, f32::NEG_INFINITY), |(a, b), p| (a.min(p.y), b.max(p.y)));
                     g.fill_polygon(&poly, |g, i| {
                         g.blocked[i] = true;
+                        g.extent[i] = [g.extent[i][0].min(bottom), g.extent[i][1].max(top)];
                         // The lowest object is the one a body runs into.
                         let lower = g.owner[i] == NO_OWNER || scene.objects[g.owner[i] as usize].aabb.min.y > o.aabb.min.y;
                         if lower {
@@ -116,6 +123,12 @@ impl Grid {
     /// from any geometry in the blocked cells (both cells' half-diagonals are subtracted).
     fn required_clearance(&self) -> f32 {
         self.config.body_radius + self.config.cell * std::f32::consts::SQRT_2
+    }
+
+    /// Whether `p` is inside blocking geometry, as far as the grid can tell: over a blocked
+    /// cell and within the height of what blocks it.
+    pub fn is_inside(&self, p: Vec3) -> bool {
+        self.index(self.cell_of(p)).is_some_and(|i| self.blocked[i] && p.y >= self.extent[i][0] && p.y <= self.extent[i][1])
     }
 
     pub fn is_free(&self, c: Cell) -> bool {

@@ -33,11 +33,11 @@ pub struct WalkNetConfig {
 
 impl WalkNetConfig {
     /// The paper's: 3 layers, 8 heads, width 512.
-    pub const PAPER: WalkNetConfig = WalkNetConfig { frames: 30, d_model: 512, heads: 8, layers: 3, ff: 1024, residual: true, extrapolate_root: true };
+    pub const PAPER: WalkNetConfig = WalkNetConfig { frames: 30, d_model: 512, heads: 8, layers: 3, ff: 1024, residual: false, extrapolate_root: false };
     /// What trains on two CPU cores (DESIGN.md: width 256 runs ≈3× faster than 512).
-    pub const SMALL: WalkNetConfig = WalkNetConfig { frames: 30, d_model: 256, heads: 8, layers: 3, ff: 512, residual: true, extrapolate_root: true };
+    pub const SMALL: WalkNetConfig = WalkNetConfig { frames: 30, d_model: 256, heads: 8, layers: 3, ff: 512, residual: false, extrapolate_root: false };
     /// For tests.
-    pub const TINY: WalkNetConfig = WalkNetConfig { frames: 30, d_model: 32, heads: 4, layers: 1, ff: 64, residual: true, extrapolate_root: true };
+    pub const TINY: WalkNetConfig = WalkNetConfig { frames: 30, d_model: 32, heads: 4, layers: 1, ff: 64, residual: false, extrapolate_root: false };
 
     /// Multiply–adds of one forward pass over one window, ×2 for FLOPs.
     pub fn flops(&self) -> u64 {

@@ -1,0 +1,71 @@
+//! Temporal smoothing of generated motion: a zero-phase Gaussian over frames, on the root
+//! translation and on every joint's rotation.
+//!
+//! WalkNet's frames each carry a small independent error, which shows as jitter: measured on
+//! the shipped model, mean jerk is tens of times that of mocap. Walking itself is slow next to
+//! that noise (steps at about 2 Hz), so a Gaussian of a frame or two removes most of the
+//! noise and little of the motion; the contact pass afterwards restores crisp foot plants.
+//! Rotations are averaged as quaternions turned into one hemisphere, then normalized, which is
+//! accurate for the small spread within a few frames.
+
+use crate::body::JOINTS;
+use crate::motion::Motion;
+use glam::{Quat, Vec3, Vec4};
+
+/// The motion smoothed with a Gaussian of `sigma` frames (truncated at 3σ); `sigma` ≤ 0
+/// returns it unchanged.
+pub fn smooth(m: &Motion, sigma: f32) -> Motion {
+    if sigma <= 0.0 || m.len() < 3 {
+        return m.clone();
+    }
+    let reach = (3.0 * sigma).ceil() as isize;
+    let kernel: Vec<f32> = (-reach..=reach).map(|d| (-(d * d) as f32 / (2.0 * sigma * sigma)).exp()).collect();
+    let n = m.len() as isize;
+    let mut out = m.clone();
+    for i in 0..n {
+        let (mut root, mut total) = (Vec3::ZERO, 0.0);
+        let mut rot = [Vec4::ZERO; JOINTS];
+        for (k, d) in (-reach..=reach).enumerate() {
+            let f = i + d;
+            if f < 0 || f >= n {
+                continue;
+            }
+            let w = kernel[k];
+            root += m.root[f as usize] * w;
+            total += w;
+            for j in 0..JOINTS {
+                let q = Vec4::from(m.rotations[f as usize][j]);
+                let centre = Vec4::from(m.rotations[i as usize][j]);
+                rot[j] += if q.dot(centre) < 0.0 { -q } else { q } * w;
+            }
+        }
+        out.root[i as usize] = root / total;
+        for j in 0..JOINTS {
+            out.rotations[i as usize][j] = Quat::from_vec4(rot[j]).normalize();
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn smoothing_keeps_a_steady_motion_and_damps_noise() {
+        let mut m = Motion::new(30.0);
+        for i in 0..60 {
+            let noise = if i % 2 == 0 { 0.02 } else { -0.02 };
+            let mut rot = [Quat::IDENTITY; JOINTS];
+            rot[4] = Quat::from_rotation_x(0.3 + noise);
+            m.push(Vec3::new(0.0, 0.9, i as f32 * 0.04 + noise), rot);
+        }
+        let s = smooth(&m, 1.5);
+        for i in 10..50 {
+            // A straight walk at constant speed stays where it was, the alternating noise goes.
+            assert!((s.root[i].z - i as f32 * 0.04).abs() < 2e-3, "frame {i}: {}", s.root[i].z);
+            assert!((s.rotations[i][4].angle_between(Quat::from_rotation_x(0.3))) < 2e-3);
+        }
+        assert_eq!(smooth(&m, 0.0).root, m.root);
+    }
+}
