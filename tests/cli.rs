@@ -141,3 +141,22 @@ fn eval_measures_a_clip_as_a_table_or_json() {
     assert_eq!(out.status.code(), Some(1));
     assert!(text(&out.stderr).contains("no/such.usda"));
 }
+
+#[test]
+fn eval_runs_a_walk_script_and_measures_it_against_its_plan() {
+    let script = temp("eval-walk.choreo");
+    std::fs::write(&script, "walk_to sofa\n").unwrap();
+    let out = choreo(&["eval", script.to_str().unwrap(), "--format", "json"]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let walks = v["walks"].as_array().unwrap();
+    assert_eq!(walks.len(), 1);
+    assert_eq!(walks[0]["line"], 1);
+    assert!(walks[0]["goal_error"].as_f64().unwrap() < 0.3, "{v}");
+    assert!(v["metrics"]["path_deviation_mean"].as_f64().unwrap() < 0.3, "{v}");
+    assert!(v["metrics"]["penetrating_frames"].is_u64());
+    // The network's own frames, without the passes, are measured too.
+    let raw = choreo(&["eval", script.to_str().unwrap(), "--no-foot-lock", "--smoothing", "0"]);
+    assert!(raw.status.success(), "{}", text(&raw.stderr));
+    assert!(text(&raw.stdout).contains("foot skate (toe vertex)"));
+}
