@@ -37,7 +37,13 @@ fn walk(model: &WalkModel, start: Vec3, goals: &[Goal], floor: f32) -> (Motion, 
     let seed = place_seed(&choreo::engine::run::seed_walk(), start, goals[0].tangent);
     let (m, reached) = follow(model, &seed, goals, params()).expect("the network runs");
     let sigma = std::env::var("SMOOTH").ok().and_then(|v| v.parse().ok()).unwrap_or(choreo::engine::run::DEFAULT_SMOOTHING);
-    let m = choreo::engine::smooth::smooth(&m, sigma);
+    // As the engine does: smoothed with the seed in front.
+    let k = seed.len();
+    let mut all = seed.clone();
+    all.root.extend(&m.root);
+    all.rotations.extend(&m.rotations);
+    let all = choreo::engine::smooth::smooth(&all, sigma);
+    let m = Motion { fps: all.fps, root: all.root[k..].to_vec(), rotations: all.rotations[k..].to_vec() };
     if std::env::var("LOCK").map_or(true, |v| v != "0") {
         (choreo::engine::contact::lock_feet(&m, floor, Default::default()), reached)
     } else {

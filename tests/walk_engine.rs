@@ -71,19 +71,19 @@ fn run_refuses_plans_it_cannot_animate_yet_and_writes_nothing() {
 }
 
 #[test]
-fn the_shipped_walknet_walks_a_script_into_usd_that_validates() {
+fn the_shipped_walknet_walks_the_tour_into_usd_that_validates() {
     let bin = env!("CARGO_BIN_EXE_choreo");
     let dir = std::env::temp_dir().join(format!("choreo-shipped-walk-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let script = dir.join("walk.choreo");
-    std::fs::write(&script, "walk_to sofa\nwalk_to fridge\n").unwrap();
-    let out = dir.join("walk.usda");
+    // The tour of every room of the house (scripts/tour.choreo): ten walks.
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("scripts/tour.choreo");
+    let out = dir.join("tour.usda");
     let r = std::process::Command::new(bin).args(["run", script.to_str().unwrap(), "-o", out.to_str().unwrap()]).output().unwrap();
     assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
     let (ok, report) = usd::validate(&out, None);
     assert!(ok, "{report}");
     // The file reads back as the motion that was generated, and it walked.
     let m = choreo::data::usda::load(&out).unwrap();
-    assert!(m.len() > 60);
-    assert!(m.root[0].distance(*m.root.last().unwrap()) > 2.0);
+    let walked: f32 = m.root.windows(2).map(|w| w[0].with_y(0.0).distance(w[1].with_y(0.0))).sum();
+    assert!(walked > 40.0, "walked {walked} m");
 }

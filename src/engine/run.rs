@@ -89,8 +89,9 @@ pub fn run(plan: &Plan, model: &WalkModel, params: EngineParams) -> Result<Perfo
             Step::Wait(w) => return Err(EngineError::NotBuilt { line: w.line, what: "`wait`".into() }),
         }
     }
+    // Smoothed with the seed in front, so that the first frames have their past.
+    let all = super::smooth::smooth(&all, params.smoothing);
     let mut motion = Motion { fps: all.fps, root: all.root[k..].to_vec(), rotations: all.rotations[k..].to_vec() };
-    motion = super::smooth::smooth(&motion, params.smoothing);
     if let Some(lock) = params.foot_lock {
         motion = lock_feet(&motion, plan.scene.floor_height, lock);
     }

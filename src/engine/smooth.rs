@@ -26,12 +26,20 @@ pub fn smooth(m: &Motion, sigma: f32) -> Motion {
         let (mut root, mut total) = (Vec3::ZERO, 0.0);
         let mut rot = [Vec4::ZERO; JOINTS];
         for (k, d) in (-reach..=reach).enumerate() {
-            let f = i + d;
-            if f < 0 || f >= n {
-                continue;
-            }
+            // Past either end, the motion is mirrored about the end frame: rotations evenly,
+            // the root oddly (2·end − mirrored), so that a walk keeps its pace to its last
+            // frame instead of being pulled back by the frames before it.
+            let (f, root_f) = if i + d < 0 {
+                (-(i + d), 2.0 * m.root[0] - m.root[(-(i + d)).min(n - 1) as usize])
+            } else if i + d >= n {
+                let mirrored = (2 * (n - 1) - (i + d)).max(0);
+                (mirrored, 2.0 * m.root[n as usize - 1] - m.root[mirrored as usize])
+            } else {
+                (i + d, m.root[(i + d) as usize])
+            };
+            let f = f.clamp(0, n - 1);
             let w = kernel[k];
-            root += m.root[f as usize] * w;
+            root += root_f * w;
             total += w;
             for j in 0..JOINTS {
                 let q = Vec4::from(m.rotations[f as usize][j]);
@@ -67,5 +75,8 @@ mod tests {
             assert!((s.rotations[i][4].angle_between(Quat::from_rotation_x(0.3))) < 2e-3);
         }
         assert_eq!(smooth(&m, 0.0).root, m.root);
+        // The ends keep their place (within the noise), not pulled towards the middle.
+        assert!((s.root[59].z - 59.0 * 0.04).abs() <= 0.021, "{}", s.root[59].z);
+        assert!(s.root[0].z.abs() <= 0.021, "{}", s.root[0].z);
     }
 }
