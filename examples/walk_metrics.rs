@@ -53,6 +53,7 @@ fn walk(model: &WalkModel, start: Vec3, goals: &[Goal], floor: f32) -> (Motion, 
 
 struct Row {
     length: f32,
+    seconds: f32,
     reached: bool,
     m: Metrics,
 }
@@ -94,7 +95,7 @@ fn scene_walks(model: &WalkModel, name: &str, scene: &Scene, paths: usize, rng: 
             println!("    joints in blocked cells: {hits:?}");
             println!("    end {:?} last goal {:?} (tangent {:?}) previous goal {:?}; walk ends at {:?}", w.end, last.position, last.tangent, prev.position, m.root.last().unwrap());
         }
-        rows.push(Row { length: w.route.length, reached: reached == goals.len(), m: metrics });
+        rows.push(Row { length: w.route.length, seconds: m.duration(), reached: reached == goals.len(), m: metrics });
     }
     rows
 }
@@ -104,9 +105,10 @@ fn summary(name: &str, rows: &[Row]) {
     let mean = |f: &dyn Fn(&Metrics) -> f32| rows.iter().map(|r| f(&r.m)).sum::<f32>() / n;
     let max = |f: &dyn Fn(&Metrics) -> f32| rows.iter().map(|r| f(&r.m)).fold(0.0, f32::max);
     println!(
-        "| {name} | {} | {:.0} m | {}/{} | {:.2} | {:.2} | {:.3} / {:.3} | {:.2} / {:.2} | {} | {:.0} |",
+        "| {name} | {} | {:.0} m | {:.2} m/s | {}/{} | {:.2} | {:.2} | {:.3} / {:.3} | {:.2} / {:.2} | {} | {:.0} |",
         rows.len(),
         rows.iter().map(|r| r.length).sum::<f32>(),
+        rows.iter().map(|r| r.length).sum::<f32>() / rows.iter().map(|r| r.seconds).sum::<f32>(),
         rows.iter().filter(|r| r.reached).count(),
         rows.len(),
         mean(&|m| m.foot_skate_vertex),
@@ -223,8 +225,8 @@ fn main() {
     let hall = choreo::scene::load::load_path(&room::large_room(&tmp, seed), None).unwrap();
     let a = scene_walks(&model, "house", &house, paths, &mut rng);
     let b = scene_walks(&model, "hall", &hall, paths, &mut rng);
-    println!("\n| scene | paths | length | reached | skate vertex cm/f | skate joint cm/f | final error m mean / max | deviation m mean / max | frames in furniture | jitter m/s³ |");
-    println!("|---|---|---|---|---|---|---|---|---|---|");
+    println!("\n| scene | paths | length | speed | reached | skate vertex cm/f | skate joint cm/f | final error m mean / max | deviation m mean / max | frames in furniture | jitter m/s³ |");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|");
     summary("small house", &a);
     summary("generated hall", &b);
     if loop_m > 0.0 {

@@ -34,7 +34,7 @@ pub struct WalkParams {
 
 impl Default for WalkParams {
     fn default() -> Self {
-        WalkParams { switch_radius: 0.5, max_frames_per_goal: 150, blend: 0.0, stride: 1 }
+        WalkParams { switch_radius: 0.5, max_frames_per_goal: 300, blend: 0.0, stride: 1 }
     }
 }
 
@@ -153,12 +153,36 @@ impl WalkModel {
     }
 }
 
+/// A goal the body has walked past counts as reached within this distance (metres).
+const PASSED_RADIUS: f32 = 1.0;
+
 /// How far past the last goal WalkNet is aimed (metres): a goal spacing.
 const FINAL_LOOKAHEAD: f32 = 1.0;
 
 /// How far past its closest approach to the final goal a walk goes before it is cut there
 /// (enough that the noise of a few frames does not end the walk early).
 const FINAL_OVERSHOOT: f32 = 0.25;
+
+/// Goals more than this far round from the body's heading are out of WalkNet's reach: its
+/// data turns at most ~50 °/s while walking, and has no turning on the spot.
+const MAX_GOAL_ANGLE: f32 = std::f32::consts::FRAC_PI_3;
+
+/// A goal the network can walk to: the goal itself, or, when it lies too far round (behind
+/// the body after a walk that ended facing elsewhere), a stand-in 1.2 m ahead turned
+/// `MAX_GOAL_ANGLE` towards it, so that the body turns on an arc instead of stalling.
+fn steer(m: &Motion, goal: Goal) -> Goal {
+    let last = m.len() - 1;
+    let here = m.root[last].with_y(0.0);
+    let heading = (m.rotations[last][0] * glam::Vec3::Z).with_y(0.0).normalize_or(glam::Vec3::Z);
+    let to_goal = (goal.position.with_y(0.0) - here).normalize_or(heading);
+    let angle = heading.cross(to_goal).y.atan2(heading.dot(to_goal));
+    // Near a goal, its direction swings as the body passes: only far goals are steered to.
+    if angle.abs() <= MAX_GOAL_ANGLE || here.distance(goal.position.with_y(0.0)) < 1.0 {
+        return goal;
+    }
+    let dir = glam::Quat::from_rotation_y(MAX_GOAL_ANGLE * angle.signum()) * heading;
+    Goal { position: here + dir * 1.2, tangent: dir }
+}
 
 /// Walk from a seed (at least K frames, already placed in the scene) through the goals.
 /// Returns the generated frames (without the seed) and how many goals were reached.
@@ -181,6 +205,7 @@ pub fn follow(model: &WalkModel, seed: &Motion, goals: &[Goal], params: WalkPara
         // The walk ends at the last goal, but WalkNet aims a little past it: it walks through
         // a goal well and has never learned to arrive at one (its goals are ahead of it).
         let aim = if reached + 1 == goals.len() { Goal { position: g.position + g.tangent.with_y(0.0).normalize_or_zero() * FINAL_LOOKAHEAD, tangent: g.tangent } } else { g.clone() };
+        let aim = steer(&m, aim);
         let forecast = model.forecast(&m, &aim)?;
         for (h, f) in forecast.iter().enumerate() {
             let w = if params.blend > 0.0 { (-(h as f32) / params.blend).exp() } else if h < stride { 1.0 } else { 0.0 };
@@ -213,7 +238,10 @@ pub fn follow(model: &WalkModel, seed: &Motion, goals: &[Goal], params: WalkPara
                     reached += 1;
                     break 'walk;
                 }
-            } else if distance < params.switch_radius {
+            } else if distance < params.switch_radius || (distance < PASSED_RADIUS && (root - goals[reached].position).with_y(0.0).dot(goals[reached].tangent) > 0.0) {
+                // Within the radius, or already past the goal (ahead of it along its tangent,
+                // not far off the path): a body that overshoots a corner goes on to the next
+                // goal instead of circling back to this one.
                 reached += 1;
                 on_goal = 0;
                 // A new goal: forecasts made for the old one no longer apply.
