@@ -44,6 +44,9 @@ pub fn run(file: &Path, scene: Option<&Path>, up: Option<UpAxis>, json: bool) ->
 struct WalkEnd {
     line: usize,
     goal_error: f32,
+    /// Planned length (m) and the time the walk took (s).
+    length: f32,
+    seconds: f32,
 }
 
 pub fn script(plan: &crate::plan::Plan, scene: &crate::scene::Scene, weights: Option<&Path>, params: crate::engine::run::EngineParams, json: bool) -> ExitCode {
@@ -72,7 +75,7 @@ pub fn script(plan: &crate::plan::Plan, scene: &crate::scene::Scene, weights: Op
         .filter_map(|seg| {
             let w = walks.iter().find(|w| w.line == seg.line)?;
             let r = done.motion.root.get(seg.frames.end.checked_sub(1)?)?;
-            Some(WalkEnd { line: seg.line, goal_error: r.with_y(0.0).distance(glam::Vec3::from_array(w.to).with_y(0.0)) })
+            Some(WalkEnd { line: seg.line, goal_error: r.with_y(0.0).distance(glam::Vec3::from_array(w.to).with_y(0.0)), length: w.length, seconds: seg.frames.len() as f32 / done.motion.fps })
         })
         .collect();
     if json {
@@ -80,7 +83,7 @@ pub fn script(plan: &crate::plan::Plan, scene: &crate::scene::Scene, weights: Op
     } else {
         out!("{}", m.table());
         for e in &ends {
-            outln!("walk on line {:<3}     ends {:.3} m from its target", e.line, e.goal_error);
+            outln!("walk on line {:<3}     ends {:.3} m from its target; {:.1} m in {:.1} s", e.line, e.goal_error, e.length, e.seconds);
         }
     }
     ExitCode::SUCCESS

@@ -156,6 +156,9 @@ impl WalkModel {
 /// A goal the body has walked past counts as reached within this distance (metres).
 const PASSED_RADIUS: f32 = 1.0;
 
+/// How close the walk must come to its last goal to end there (metres).
+const FINAL_REACH: f32 = 0.5;
+
 /// How far past the last goal WalkNet is aimed (metres): a goal spacing.
 const FINAL_LOOKAHEAD: f32 = 1.0;
 
@@ -232,7 +235,7 @@ pub fn follow(model: &WalkModel, seed: &Motion, goals: &[Goal], params: WalkPara
                 // cut the walk at the frame nearest to the goal.
                 if distance < closest.0 {
                     closest = (distance, m.len() - 2);
-                } else if closest.0 < params.switch_radius && distance > closest.0 + FINAL_OVERSHOOT {
+                } else if closest.0 < FINAL_REACH && distance > closest.0 + FINAL_OVERSHOOT {
                     m.root.truncate(closest.1);
                     m.rotations.truncate(closest.1);
                     reached += 1;
