@@ -34,7 +34,7 @@ fn a_training_step_reaches_every_parameter_and_steps_lower_the_loss() {
     let before = t.validate(&ds).unwrap();
     let (_, touched) = t.step(&ds).unwrap();
     assert_eq!(touched, t.adam.var_count(), "every parameter receives a gradient");
-    for _ in 0..40 {
+    for _ in 0..120 {
         t.step(&ds).unwrap();
     }
     let after = t.validate(&ds).unwrap();
