@@ -62,6 +62,3 @@ fn main() {
     }
     println!("speed: mocap {:.2} walknet {:.2} m/s", speed(&m), speed(&w));
 }
-
-#[allow(dead_code)]
-fn unused() {}
