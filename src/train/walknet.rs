@@ -2,7 +2,7 @@
 //! K in, the next K out), L2 on normalized features, Adam; validation on fixed windows of the
 //! validation clips; a checkpoint (weights, Adam moments, state) every so many steps.
 //!
-//! Each window is canonicalized to a *goal frame* 0.5–2.5 m after its input half (paper eq. 1
+//! Each window is canonicalized to a *goal frame* a little after its input half (paper eq. 1
 //! uses the clip's last frame). At run time the goal is the next path point, 0.5–1.5 m ahead
 //! when it takes over; canonicalizing only to the clip's end would show the network goals no
 //! closer than the K output frames (≈ 1.3 m), and never the goals the engine actually gives it.
@@ -34,17 +34,9 @@ pub struct Options {
     pub input_noise: f32,
 }
 
-/// Metres between the last input frame and a training goal, sampled uniformly. In metres, not
-/// frames: goals a fixed number of frames ahead are near only for slow walkers, and a network
-/// trained so learns that a near goal means walking slowly (measured: its pace decayed to
-/// 0.4 m/s over long walks, where the engine's goals are 0.5–1.5 m ahead).
-const GOAL_DISTANCE: (f32, f32) = (0.5, 2.5);
-
-/// The first frame after `from` that is `metres` from it on the floor (or the clip's last).
-fn goal_at_distance(frames: &[[f32; FEATURES]], from: usize, metres: f32) -> usize {
-    let (x, z) = (frames[from][0], frames[from][2]);
-    (from + 1..frames.len()).find(|&f| ((frames[f][0] - x).powi(2) + (frames[f][2] - z).powi(2)).sqrt() >= metres).unwrap_or(frames.len() - 1)
-}
+/// Frames after the last input frame that a training goal may lie: 10–60, i.e. ≈ 0.4–2.6 m
+/// ahead at walking speed.
+const GOAL_AHEAD: (usize, usize) = (10, 60);
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct State {
@@ -55,8 +47,7 @@ pub struct State {
     pub train_loss: f32,
     pub val_loss: Option<f32>,
     pub best_val_loss: Option<f32>,
-    /// How windows are canonicalized: "clip-end" (paper), "goal-ahead" (10–60 frames past the
-    /// input) or "goal-metres" (see the module doc).
+    /// How windows are canonicalized: "clip-end" (paper) or "goal-ahead" (see the module doc).
     #[serde(default = "clip_end")]
     pub goals: String,
     /// The loss: "uniform" L2 (paper) or "weighted" (see [`loss_weights`]).
@@ -133,7 +124,7 @@ impl Trainer {
         let net = WalkNet::new(opts.config, VarBuilder::from_varmap(&varmap, DType::F32, &device))?;
         let vars: Vec<_> = varmap.data().lock().unwrap().iter().map(|(k, v)| (k.clone(), v.clone())).collect();
         let mut adam = Adam::new(vars, opts.lr)?;
-        let mut state = State { step: 0, config: opts.config, lr: opts.lr, batch: opts.batch, train_loss: f32::NAN, val_loss: None, best_val_loss: None, goals: "goal-metres".into(), loss: "weighted".into() };
+        let mut state = State { step: 0, config: opts.config, lr: opts.lr, batch: opts.batch, train_loss: f32::NAN, val_loss: None, best_val_loss: None, goals: "goal-ahead".into(), loss: "weighted".into() };
         let state_path = opts.dir.join("state.json");
         let mut stats = None;
         if let Ok(text) = std::fs::read_to_string(&state_path) {
@@ -146,10 +137,10 @@ impl Trainer {
             adam.load_state(&moments, saved.step);
             stats = Some(candle_core::safetensors::load(opts.dir.join("stats.safetensors"), &device)?);
             state = State { lr: opts.lr, batch: opts.batch, ..saved };
-            if state.goals != "goal-metres" || state.loss != "weighted" {
+            if state.goals != "goal-ahead" || state.loss != "weighted" {
                 // Validation changes meaning with the goals and the loss; the old best is
                 // not comparable.
-                state.goals = "goal-metres".into();
+                state.goals = "goal-ahead".into();
                 state.loss = "weighted".into();
                 state.best_val_loss = None;
             }
@@ -182,7 +173,7 @@ impl Trainer {
             let c = train[(next(&mut self.rng) % train.len() as u64) as usize];
             let len = ds.clip(c).len();
             let start = (next(&mut self.rng) % (len - 2 * k) as u64) as usize;
-            let goal = self.goal_for(ds, c, start);
+            let goal = self.goal_for(start, len);
             for f in self.canonical_window(ds, c, start, goal) {
                 for j in 0..FEATURES {
                     sum[j] += f[j] as f64;
@@ -214,11 +205,12 @@ impl Trainer {
         encode(&Canonical::of_frame(&at_goal, 0).apply(&motion))
     }
 
-    /// A goal frame for the window at `start` of a clip: uniform over [`GOAL_DISTANCE`] past
-    /// the input half, clipped to the clip's last frame.
-    fn goal_for(&mut self, ds: &Dataset, clip: usize, start: usize) -> usize {
-        let u = ((next(&mut self.rng) >> 11) as f64 / (1u64 << 53) as f64) as f32;
-        goal_at_distance(ds.clip(clip), start + self.state.config.frames - 1, GOAL_DISTANCE.0 + u * (GOAL_DISTANCE.1 - GOAL_DISTANCE.0))
+    /// A goal frame for the window at `start` of a clip of `len` frames: uniform over
+    /// [`GOAL_AHEAD`] past the input half, clipped to the clip's last frame.
+    fn goal_for(&mut self, start: usize, len: usize) -> usize {
+        let input_end = start + self.state.config.frames - 1;
+        let ahead = GOAL_AHEAD.0 + (next(&mut self.rng) % (GOAL_AHEAD.1 - GOAL_AHEAD.0 + 1) as u64) as usize;
+        (input_end + ahead).min(len - 1)
     }
 
     fn gaussian(&mut self) -> f32 {
@@ -240,7 +232,7 @@ impl Trainer {
             for &c in &train {
                 let n = ds.clip(c).len() - 2 * k;
                 if w < n {
-                    let goal = self.goal_for(ds, c, w);
+                    let goal = self.goal_for(w, ds.clip(c).len());
                     self.window(ds, c, w, goal, &mut data);
                     break;
                 }
@@ -273,7 +265,7 @@ impl Trainer {
     }
 
     /// Mean loss over fixed windows of the validation clips (one every K frames, each with its
-    /// goal 1.5 m past the input half, the middle of [`GOAL_DISTANCE`]; no input noise).
+    /// goal 35 frames past the input half, the middle of [`GOAL_AHEAD`]; no input noise).
     pub fn validate(&mut self, ds: &Dataset) -> Result<f32> {
         let k = self.state.config.frames;
         let mut windows = Vec::new();
@@ -281,7 +273,7 @@ impl Trainer {
             let n = ds.clip(c).len();
             let mut s = 0;
             while s + 2 * k <= n {
-                windows.push((c, s, goal_at_distance(ds.clip(c), s + k - 1, (GOAL_DISTANCE.0 + GOAL_DISTANCE.1) / 2.0)));
+                windows.push((c, s, (s + k - 1 + (GOAL_AHEAD.0 + GOAL_AHEAD.1) / 2).min(n - 1)));
                 s += k;
             }
         }
