@@ -42,7 +42,7 @@ fn main() {
         let window = choreo::motion::Motion { fps: 30.0, root: m.root[s0..s0 + 30].to_vec(), rotations: m.rotations[s0..s0 + 30].to_vec() };
         let g = s0 + 29 + 35;
         let goal = Goal { position: m.root[g].with_y(0.0), tangent: m.rotations[g][0] * Vec3::Z };
-        let f = model.forecast(&window, &goal).unwrap();
+        let f = model.forecast(&window, &goal, 1).unwrap();
         let (root, rot) = choreo::motion::features::decode_frame(&f[0]);
         let truth = m.pose(skel, s0 + 30);
         let pred = skel.fk(root, &rot);

@@ -89,24 +89,26 @@ pub fn build(dir: &Path, progress: impl Fn(usize, usize)) -> Result<(Dataset, Su
         if val { summary.validation_clips += 1 } else { summary.train_clips += 1 }
     }
     // Normalization over training frames.
-    let mut sum = vec![0.0f64; FEATURES];
-    let mut sq = vec![0.0f64; FEATURES];
-    let mut n = 0.0f64;
-    for c in 0..ds.validation.len() {
-        if ds.validation[c] {
-            continue;
-        }
-        for f in &ds.frames[ds.starts[c]..ds.starts[c + 1]] {
-            for k in 0..FEATURES {
-                sum[k] += f[k] as f64;
-                sq[k] += (f[k] as f64).powi(2);
-            }
-            n += 1.0;
-        }
-    }
-    ds.mean = sum.iter().map(|s| (s / n) as f32).collect();
-    ds.std = sq.iter().zip(&sum).map(|(q, s)| ((q / n - (s / n).powi(2)).max(0.0).sqrt() as f32).max(1e-3)).collect();
+    let training: Vec<&[f32; FEATURES]> = (0..ds.validation.len()).filter(|&c| !ds.validation[c]).flat_map(|c| &ds.frames[ds.starts[c]..ds.starts[c + 1]]).collect();
+    (ds.mean, ds.std) = mean_and_std(training);
     Ok((ds, summary))
+}
+
+/// Per-feature mean and standard deviation of some frames (each std at least 1e-3, so that a
+/// constant feature still normalizes).
+pub fn mean_and_std<'a>(frames: impl IntoIterator<Item = &'a [f32; FEATURES]>) -> (Vec<f32>, Vec<f32>) {
+    let (mut sum, mut sq, mut n) = (vec![0.0f64; FEATURES], vec![0.0f64; FEATURES], 0.0f64);
+    for f in frames {
+        for k in 0..FEATURES {
+            sum[k] += f[k] as f64;
+            sq[k] += (f[k] as f64).powi(2);
+        }
+        n += 1.0;
+    }
+    let n = n.max(1.0);
+    let mean = sum.iter().map(|s| (s / n) as f32).collect();
+    let std = sq.iter().zip(&sum).map(|(q, s)| ((q / n - (s / n).powi(2)).max(0.0).sqrt() as f32).max(1e-3)).collect();
+    (mean, std)
 }
 
 impl Dataset {

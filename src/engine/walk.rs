@@ -121,13 +121,14 @@ impl WalkModel {
 
     /// The next frame after the last K frames of `m`, walking toward `goal`.
     pub fn next_frame(&self, m: &Motion, goal: &Goal) -> Result<(glam::Vec3, [glam::Quat; crate::body::JOINTS])> {
-        let f = self.forecast(m, goal)?;
+        let f = self.forecast(m, goal, 1)?;
         Ok(decode_frame(&f[0]))
     }
 
-    /// The K frames after the last K frames of `m`, walking toward `goal`, as scene-space
-    /// features (rotation matrices not yet re-orthonormalized).
-    pub fn forecast(&self, m: &Motion, goal: &Goal) -> Result<Vec<[f32; FEATURES]>> {
+    /// The first `frames` (≤ K) of the K frames after the last K frames of `m`, walking toward
+    /// `goal`, as scene-space features (rotation matrices not yet re-orthonormalized). Only
+    /// those are brought back to the scene: this runs once per generated frame.
+    pub fn forecast(&self, m: &Motion, goal: &Goal, frames: usize) -> Result<Vec<[f32; FEATURES]>> {
         let k = self.net.config.frames;
         let c = Canonical::of_goal(goal.position, goal.tangent);
         let start = m.len() - k;
@@ -139,7 +140,7 @@ impl WalkModel {
             data.extend((0..FEATURES).map(|j| (f[j] - self.mean[j]) / self.std[j]));
         }
         let x = Tensor::from_vec(data, (1, k, FEATURES), &self.device)?;
-        let y = self.net.forward(&x)?.get(0)?.to_vec2::<f32>()?;
+        let y = self.net.forward(&x)?.get(0)?.narrow(0, 0, frames.clamp(1, k))?.to_vec2::<f32>()?;
         Ok(y.iter()
             .map(|row| {
                 let mut f = [0.0; FEATURES];
@@ -209,7 +210,8 @@ pub fn follow(model: &WalkModel, seed: &Motion, goals: &[Goal], params: WalkPara
         // a goal well and has never learned to arrive at one (its goals are ahead of it).
         let aim = if reached + 1 == goals.len() { Goal { position: g.position + g.tangent.with_y(0.0).normalize_or_zero() * FINAL_LOOKAHEAD, tangent: g.tangent } } else { g.clone() };
         let aim = steer(&m, aim);
-        let forecast = model.forecast(&m, &aim)?;
+        // Only the forecast frames that carry weight: all K when blending, else the stride.
+        let forecast = model.forecast(&m, &aim, if params.blend > 0.0 { k } else { stride })?;
         for (h, f) in forecast.iter().enumerate() {
             let w = if params.blend > 0.0 { (-(h as f32) / params.blend).exp() } else if h < stride { 1.0 } else { 0.0 };
             for j in 0..FEATURES {

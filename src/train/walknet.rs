@@ -168,22 +168,15 @@ impl Trainer {
         if train.is_empty() {
             return;
         }
-        let (mut sum, mut sq, mut n) = (vec![0.0f64; FEATURES], vec![0.0f64; FEATURES], 0.0f64);
+        let mut frames = Vec::new();
         for _ in 0..2000 {
             let c = train[(next(&mut self.rng) % train.len() as u64) as usize];
             let len = ds.clip(c).len();
             let start = (next(&mut self.rng) % (len - 2 * k) as u64) as usize;
             let goal = self.goal_for(start, len);
-            for f in self.canonical_window(ds, c, start, goal) {
-                for j in 0..FEATURES {
-                    sum[j] += f[j] as f64;
-                    sq[j] += (f[j] as f64).powi(2);
-                }
-                n += 1.0;
-            }
+            frames.extend(self.canonical_window(ds, c, start, goal));
         }
-        self.mean = sum.iter().map(|s| (s / n) as f32).collect();
-        self.std = sq.iter().zip(&sum).map(|(q, s)| ((q / n - (s / n).powi(2)).max(0.0).sqrt() as f32).max(1e-3)).collect();
+        (self.mean, self.std) = crate::data::dataset::mean_and_std(&frames);
         self.rng = saved;
     }
 
