@@ -13,6 +13,7 @@ pub mod data;
 pub mod engine;
 pub mod eval;
 pub mod export;
+pub mod ik;
 pub mod lang;
 pub mod motion;
 pub mod nav;

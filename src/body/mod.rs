@@ -3,6 +3,7 @@
 
 pub mod dimensions;
 pub mod joints;
+pub mod limits;
 pub mod mesh;
 pub mod skeleton;
 

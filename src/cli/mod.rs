@@ -201,6 +201,20 @@ enum DataCommand {
         #[arg(short, long, default_value = "data/walk.safetensors")]
         output: PathBuf,
     },
+    /// Build the pose-prior cache from every clip under DIR.
+    Poses {
+        #[arg(default_value = "../shared/mocap")]
+        dir: PathBuf,
+        #[arg(short, long, default_value = "data/poses.safetensors")]
+        output: PathBuf,
+    },
+    /// Build the TransNet cache from every clip under DIR.
+    Transitions {
+        #[arg(default_value = "../shared/mocap")]
+        dir: PathBuf,
+        #[arg(short, long, default_value = "data/transitions.safetensors")]
+        output: PathBuf,
+    },
     /// Rebuild the shipped body mesh from the MakeHuman GLB (developers).
     Body {
         #[arg(long, default_value = "../shared/body/makehuman/mh_hm08_game_engine.glb")]
@@ -229,6 +243,54 @@ enum BenchCommand {
 
 #[derive(Subcommand)]
 enum TrainCommand {
+    /// TransNet on the transitions cache (`choreo data transitions`).
+    Transnet {
+        #[arg(long, default_value = "data/transitions.safetensors")]
+        data: PathBuf,
+        /// Network size: tiny (tests), small (this machine: M = 90, width 256), paper (M = 120, width 512).
+        #[arg(long, default_value = "small")]
+        size: String,
+        /// Train until this step (counting steps done before a resume).
+        #[arg(long, default_value_t = 20000)]
+        steps: u64,
+        #[arg(long, default_value_t = 16)]
+        batch: usize,
+        #[arg(long, default_value_t = 3e-4)]
+        lr: f64,
+        /// Steps until the mask covers every frame between the seed and the anchor.
+        #[arg(long, default_value_t = 4000)]
+        curriculum: u64,
+        /// Checkpoint folder (weights, Adam moments, statistics, state.json, log.csv).
+        #[arg(long, default_value = "checkpoints/transnet")]
+        out: PathBuf,
+        #[arg(long, default_value_t = 250)]
+        checkpoint_every: u64,
+        #[arg(long, default_value_t = 0.01)]
+        input_noise: f32,
+    },
+    /// The pose prior on the pose cache (`choreo data poses`).
+    Prior {
+        #[arg(long, default_value = "data/poses.safetensors")]
+        data: PathBuf,
+        /// standard (32 latents, 512 hidden, VPoser's) or tiny (tests).
+        #[arg(long, default_value = "standard")]
+        size: String,
+        /// Train until this step (counting steps done before a resume).
+        #[arg(long, default_value_t = 20000)]
+        steps: u64,
+        #[arg(long, default_value_t = 256)]
+        batch: usize,
+        #[arg(long, default_value_t = 1e-3)]
+        lr: f64,
+        /// Checkpoint folder (weights, Adam moments, state.json, log.csv).
+        #[arg(long, default_value = "checkpoints/prior")]
+        out: PathBuf,
+        #[arg(long, default_value_t = 500)]
+        checkpoint_every: u64,
+        /// Weight of the KL term of the VAE loss.
+        #[arg(long, default_value_t = crate::train::prior::KL_WEIGHT)]
+        kl: f64,
+    },
     /// WalkNet on the walking cache (`choreo data build`).
     Walknet {
         #[arg(long, default_value = "data/walk.safetensors")]
@@ -273,6 +335,11 @@ pub fn main() -> ExitCode {
             let out = compile(&common);
             report(&out, common.format);
             let Some(plan) = &out.plan else { return exit(&out) };
+            if common.format == Format::Human {
+                for line in plan.anchor_report() {
+                    eprintln!("{line}");
+                }
+            }
             let text = plan.to_ron();
             match output {
                 Some(path) => {
@@ -321,6 +388,12 @@ pub fn main() -> ExitCode {
             if errors.is_empty() { ExitCode::SUCCESS } else { ExitCode::from(1) }
         }
         Command::Data { command: DataCommand::Build { dir, output } } => train_cli::build(&dir, &output),
+        Command::Data { command: DataCommand::Poses { dir, output } } => train_cli::poses(&dir, &output),
+        Command::Data { command: DataCommand::Transitions { dir, output } } => train_cli::transitions(&dir, &output),
+        Command::Train { net: TrainCommand::Transnet { data, size, steps, batch, lr, curriculum, out, checkpoint_every, input_noise } } => {
+            train_cli::transnet(&data, &size, (steps, batch, lr, curriculum, input_noise), &out, checkpoint_every)
+        }
+        Command::Train { net: TrainCommand::Prior { data, size, steps, batch, lr, out, checkpoint_every, kl } } => train_cli::prior(&data, &size, (steps, batch, lr, kl), &out, checkpoint_every),
         Command::Train { net: TrainCommand::Walknet { data, size, steps, batch, lr, out, checkpoint_every, input_noise, residual, extrapolate_root } } => {
             train_cli::walknet(&data, &size, (residual, extrapolate_root), steps, batch, lr, &out, checkpoint_every, input_noise)
         }

@@ -153,3 +153,46 @@ impl Dataset {
         self.validation.len()
     }
 }
+
+/// Whether a clip is one of the CMU sit-down/stand-up takes, the scarce material for sitting.
+pub fn is_sitting(name: &str) -> bool {
+    ["75_17_", "75_18_", "75_20_", "143_18_", "143_19_", "141_17_"].iter().any(|c| name.starts_with(c))
+}
+
+/// The TransNet cache (`choreo data transitions`): every clip under `dir` of at least
+/// `min_frames` frames (walks, reaches, squats, floor reaches, lie-downs, the sit clips),
+/// retargeted at 30 fps and mirrored, each canonicalized to its last frame; split by source clip
+/// (every tenth is validation); statistics over the training frames (the trainer measures its
+/// own over windows).
+pub fn build_all(dir: &Path, min_frames: usize, progress: impl Fn(usize, usize) + Sync) -> Result<(Dataset, Summary), DataError> {
+    let files = super::report::motion_files(dir);
+    if files.is_empty() {
+        return Err(DataError::new(dir.display().to_string(), "no motion files (.bvh, .amc, gzip or not) under it"));
+    }
+    let loaded = super::load_all(&files, &progress);
+    let mut ds = Dataset { frames: Vec::new(), starts: vec![0], validation: Vec::new(), names: Vec::new(), mean: Vec::new(), std: Vec::new() };
+    let mut summary = Summary { speed_range: (f32::MAX, f32::MIN), turn_range_deg_per_s: (f32::MAX, f32::MIN), ..Default::default() };
+    for (i, (f, m)) in files.iter().zip(loaded).enumerate() {
+        let m = m?;
+        if m.len() < min_frames {
+            continue;
+        }
+        let (speed, turn) = clip_stats(&m);
+        summary.speed_range = (summary.speed_range.0.min(speed), summary.speed_range.1.max(speed));
+        summary.turn_range_deg_per_s = (summary.turn_range_deg_per_s.0.min(turn), summary.turn_range_deg_per_s.1.max(turn));
+        summary.minutes += m.duration() / 60.0;
+        summary.clips += 1;
+        let val = i % 10 == 9;
+        for (k, clip) in [m.clone(), mirror(&m)].into_iter().enumerate() {
+            let c = Canonical::of_frame(&clip, clip.len() - 1).apply(&clip);
+            ds.frames.extend(encode(&c));
+            ds.starts.push(ds.frames.len());
+            ds.validation.push(val);
+            ds.names.push(format!("{}{}", f.file_name().unwrap_or_default().to_string_lossy(), if k == 1 { " (mirrored)" } else { "" }));
+        }
+        if val { summary.validation_clips += 1 } else { summary.train_clips += 1 }
+    }
+    let training: Vec<&[f32; FEATURES]> = (0..ds.validation.len()).filter(|&c| !ds.validation[c]).flat_map(|c| &ds.frames[ds.starts[c]..ds.starts[c + 1]]).collect();
+    (ds.mean, ds.std) = mean_and_std(training);
+    Ok((ds, summary))
+}

@@ -7,6 +7,7 @@ pub mod asf;
 pub mod bvh;
 pub mod dataset;
 pub mod maps;
+pub mod poses;
 pub mod read;
 pub mod report;
 pub mod retarget;
@@ -36,6 +37,36 @@ pub fn load_motion(path: &std::path::Path, z_up: bool) -> Result<retarget::Retar
     let mut r = retarget::retarget(&clip, map)?;
     r.motion = r.motion.resample(crate::motion::FPS);
     Ok(r)
+}
+
+/// Every file through [`load_motion`], on two worker threads (retargeting is the cost, and
+/// this machine has two cores), in the files' order; `progress(done, total)` as they finish.
+pub fn load_all(files: &[std::path::PathBuf], progress: &(impl Fn(usize, usize) + Sync)) -> Vec<Result<crate::motion::Motion, DataError>> {
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    let mut out: Vec<Option<Result<crate::motion::Motion, DataError>>> = (0..files.len()).map(|_| None).collect();
+    std::thread::scope(|s| {
+        let workers: Vec<_> = (0..2)
+            .map(|w| {
+                let done = &done;
+                s.spawn(move || {
+                    (w..files.len())
+                        .step_by(2)
+                        .map(|i| {
+                            let r = load_motion(&files[i], false).map(|r| r.motion);
+                            progress(done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1, files.len());
+                            (i, r)
+                        })
+                        .collect::<Vec<_>>()
+                })
+            })
+            .collect();
+        for h in workers {
+            for (i, r) in h.join().unwrap_or_default() {
+                out[i] = Some(r);
+            }
+        }
+    });
+    out.into_iter().zip(files).map(|(r, f)| r.unwrap_or_else(|| Err(DataError::new(f.display().to_string(), "reading it failed unexpectedly")))).collect()
 }
 
 fn is_amc(path: &std::path::Path) -> bool {

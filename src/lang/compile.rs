@@ -21,13 +21,22 @@ use std::path::{Path, PathBuf};
 pub const REACH: f32 = 0.6;
 /// Default hold when neither the call nor the action says.
 pub const DEFAULT_HOLD: f32 = 2.0;
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug)]
 pub struct Options {
     /// `--scene`: overrides the script's `scene`.
     pub scene: Option<PathBuf>,
     /// `--up`: overrides the script and the sidecar.
     pub up: Option<UpAxis>,
     pub nav: NavConfig,
+    /// Solve each action's anchor pose (inverse kinematics). On by default; off for callers
+    /// that only want keypoints.
+    pub anchors: bool,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Options { scene: None, up: None, nav: NavConfig::default(), anchors: true }
+    }
 }
 
 pub struct Output {
@@ -58,7 +67,7 @@ pub fn compile_path(path: &Path, opts: &Options) -> Output {
 
 /// Compile script text; `path` (if any) anchors relative `scene` and `use` paths.
 pub fn compile_source(name: &str, text: String, path: Option<PathBuf>, opts: &Options) -> Output {
-    let mut c = Compiler { sources: Sources::default(), diags: Vec::new(), actions: Vec::new(), aliases: Aliases::default() };
+    let mut c = Compiler { sources: Sources::default(), diags: Vec::new(), actions: Vec::new(), aliases: Aliases::default(), anchors: opts.anchors };
     let main = c.sources.add(Source { name: name.to_string(), path: path.clone(), text: text.clone() });
     for (n, t) in stdlib::FILES {
         let id = c.sources.add(Source { name: n.to_string(), path: None, text: t.to_string() });
@@ -148,6 +157,7 @@ pub(super) struct Compiler {
     pub(super) diags: Vec<Diagnostic>,
     pub(super) actions: Vec<ActionDef>,
     pub(super) aliases: Aliases,
+    pub(super) anchors: bool,
 }
 
 impl Compiler {

@@ -2,6 +2,7 @@
 //! diagnostics (ariadne) for everything that can go wrong on the way.
 
 pub mod actions;
+mod anchors;
 pub mod ast;
 mod body;
 pub mod checks;

@@ -563,6 +563,7 @@ impl<'c, 's> Run<'c, 's> {
     fn finish_act(&mut self, span: Span, action: String, object: Option<usize>, frame: Frame, keypoints: BTreeMap<String, Vec3>, hold: f32, start_pos: Vec3) -> Result<(), Diagnostic> {
         let line = self.line(span);
         let here = frame.here;
+        let anchor = if self.c.anchors { Some(super::anchors::solve(&action, &keypoints, here, frame.forward, self.scene.floor_height, span)?) } else { None };
         if here.with_y(0.0).distance(start_pos.with_y(0.0)) > APPROACH_MIN {
             let label = format!("the place to `{action}` at {}", self.scene.describe_floor_point(here));
             let walk = self.plan_walk(&[], &Destination::Around(here, ACTION_SNAP), &[span], &[label], span)?;
@@ -582,6 +583,7 @@ impl<'c, 's> Run<'c, 's> {
             facing: p3(frame.forward),
             keypoints: keypoints.into_iter().map(|(k, v)| (k, p3(v))).collect(),
             hold: plan::round(hold),
+            anchor,
         }));
         Ok(())
     }

@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
 /// Bumped when the plan's shape changes, so stale plans are recognised.
-pub const PLAN_VERSION: u32 = 1;
+pub const PLAN_VERSION: u32 = 2;
 
 pub type P3 = [f32; 3];
 
@@ -91,6 +91,19 @@ pub struct Act {
     pub keypoints: BTreeMap<String, P3>,
     /// Seconds the anchor pose is held.
     pub hold: f32,
+    /// The full-body pose that meets the keypoints (inverse kinematics on the pose prior).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub anchor: Option<Anchor>,
+}
+
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub struct Anchor {
+    /// Pelvis world position.
+    pub root: P3,
+    /// 24 local rotations as quaternions (x, y, z, w); joint 0's is the world orientation.
+    pub rotations: Vec<[f32; 4]>,
+    /// Joint → distance (m) of the pose's joint from its keypoint.
+    pub errors: BTreeMap<String, f32>,
 }
 
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
@@ -117,6 +130,23 @@ impl Plan {
 
     pub fn from_ron(text: &str) -> Result<Plan, String> {
         ron::from_str(text).map_err(|e| e.to_string())
+    }
+
+    /// One line per action: how close its anchor pose comes to each keypoint.
+    pub fn anchor_report(&self) -> Vec<String> {
+        self.steps
+            .iter()
+            .filter_map(|s| match s {
+                Step::Act(a) => Some(match &a.anchor {
+                    Some(anchor) => {
+                        let errs: Vec<String> = anchor.errors.iter().map(|(j, e)| format!("{j} {:.1} cm", e * 100.0)).collect();
+                        format!("line {} `{}`: anchor pose within {}", a.line, a.action, errs.join(", "))
+                    }
+                    None => format!("line {} `{}`: no anchor pose solved", a.line, a.action),
+                }),
+                _ => None,
+            })
+            .collect()
     }
 
     /// Total hold and wait time, and walking distance: a one-line summary for the CLI.

@@ -1,4 +1,7 @@
-//! Training loops: `choreo train walknet` (`walknet`). Runs checkpoint as they go and resume
+//! Training loops: `choreo train walknet` (`walknet`) and `choreo train prior` (`prior`). Runs checkpoint as they go and resume
 //! from the last checkpoint, so a long run can be stopped and continued later.
 
+pub mod common;
+pub mod prior;
+pub mod transnet;
 pub mod walknet;

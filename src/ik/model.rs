@@ -1,0 +1,80 @@
+//! The shipped pose prior (`assets/models/prior.safetensors`, card `prior.ron`): the VAE's
+//! weights plus the joint ranges measured on its training data, which tell an unnatural
+//! solution from a natural one.
+
+use crate::body::limits::JointRanges;
+use crate::nets::prior::{PosePrior, PriorConfig};
+use candle_core::{DType, Device, Result, Tensor};
+use candle_nn::{VarBuilder, VarMap};
+use std::path::Path;
+
+const SHIPPED_WEIGHTS: &[u8] = include_bytes!("../../assets/models/prior.safetensors");
+const SHIPPED_CARD: &str = include_str!("../../assets/models/prior.ron");
+
+/// What the shipped weights are: `assets/models/prior.ron`.
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
+pub struct PriorCard {
+    pub name: String,
+    pub config: PriorConfig,
+    pub training: std::collections::BTreeMap<String, String>,
+    pub data: String,
+    pub licence: String,
+    /// Measured by `cargo run --release --example prior_metrics` and `ik_metrics`.
+    pub metrics: std::collections::BTreeMap<String, String>,
+}
+
+impl PriorCard {
+    pub fn shipped() -> Result<PriorCard> {
+        ron::from_str(SHIPPED_CARD).map_err(|e| candle_core::Error::Msg(format!("assets/models/prior.ron: {e}")))
+    }
+}
+
+pub struct Prior {
+    pub net: PosePrior,
+    pub ranges: JointRanges,
+    pub device: Device,
+}
+
+impl Prior {
+    /// The weights in the binary, loaded once.
+    pub fn shipped() -> Result<&'static Prior> {
+        static P: std::sync::OnceLock<std::result::Result<Prior, String>> = std::sync::OnceLock::new();
+        P.get_or_init(|| PriorCard::shipped().and_then(|c| Prior::from_bytes(c.config, SHIPPED_WEIGHTS)).map_err(|e| e.to_string()))
+            .as_ref()
+            .map_err(|e| candle_core::Error::Msg(format!("the shipped pose prior: {e}")))
+    }
+
+    /// The shipped format: the network's tensors plus `ranges` (see [`JointRanges::to_vec`]).
+    pub fn from_bytes(config: PriorConfig, bytes: &[u8]) -> Result<Prior> {
+        let device = Device::Cpu;
+        let mut tensors = candle_core::safetensors::load_buffer(bytes, &device)?;
+        let ranges = tensors.remove("ranges").ok_or_else(|| candle_core::Error::Msg("no `ranges` in the weights".into()))?;
+        let ranges = JointRanges::from_slice(&ranges.to_vec1::<f32>()?).ok_or_else(|| candle_core::Error::Msg("`ranges` has the wrong size".into()))?;
+        let net = PosePrior::new(config, VarBuilder::from_tensors(tensors, DType::F32, &device))?;
+        Ok(Prior { net, ranges, device })
+    }
+
+    /// A training checkpoint, with ranges measured elsewhere.
+    pub fn load(dir: &Path, ranges: JointRanges) -> Result<Prior> {
+        let state: crate::train::prior::State = serde_json::from_str(&std::fs::read_to_string(dir.join("state.json"))?).map_err(|e| candle_core::Error::Msg(e.to_string()))?;
+        let device = Device::Cpu;
+        let mut varmap = VarMap::new();
+        let net = PosePrior::new(state.config, VarBuilder::from_varmap(&varmap, DType::F32, &device))?;
+        varmap.load(dir.join("model.safetensors"))?;
+        Ok(Prior { net, ranges, device })
+    }
+
+    /// A checkpoint and ranges in the shipped format.
+    pub fn checkpoint_to_bytes(dir: &Path, ranges: &JointRanges) -> Result<Vec<u8>> {
+        let device = Device::Cpu;
+        let mut tensors = candle_core::safetensors::load(dir.join("model.safetensors"), &device)?;
+        let r = ranges.to_vec();
+        let n = r.len();
+        tensors.insert("ranges".into(), Tensor::from_vec(r, n, &device)?);
+        let tmp = std::env::temp_dir().join(format!("choreo-ship-prior-{}.safetensors", std::process::id()));
+        candle_core::safetensors::save(&tensors, &tmp)?;
+        let bytes = std::fs::read(&tmp)?;
+        let _ = std::fs::remove_file(&tmp);
+        Ok(bytes)
+    }
+}

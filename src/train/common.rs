@@ -1,0 +1,67 @@
+//! What every training loop here shares: a small deterministic random source (so a resumed
+//! run draws what a straight run would have drawn from the same step), and checkpoints
+//! written file by file through temporary names, so a run killed mid-write leaves the last
+//! good checkpoint.
+
+use crate::nets::adam::Adam;
+use candle_core::{Device, Result, Tensor};
+use candle_nn::VarMap;
+use std::path::Path;
+
+/// xorshift64.
+#[derive(Clone, Copy, Debug)]
+pub struct Rng(pub u64);
+
+impl Rng {
+    /// Seeded by the run's seed and the step it starts at.
+    pub fn at_step(seed: u64, step: u64) -> Rng {
+        Rng(seed.max(1) ^ (step.wrapping_mul(0x9E37_79B9_7F4A_7C15)).max(1))
+    }
+
+    pub fn next(&mut self) -> u64 {
+        let r = &mut self.0;
+        *r ^= *r << 13;
+        *r ^= *r >> 7;
+        *r ^= *r << 17;
+        *r
+    }
+
+    /// Uniform in `0..n` (`n` ≥ 1).
+    pub fn below(&mut self, n: usize) -> usize {
+        (self.next() % n.max(1) as u64) as usize
+    }
+
+    /// Uniform in (0, 1].
+    pub fn unit(&mut self) -> f64 {
+        ((self.next() >> 11) as f64 + 1.0) / (1u64 << 53) as f64
+    }
+
+    /// Standard normal (Box–Muller).
+    pub fn normal(&mut self) -> f32 {
+        let (a, b) = (self.unit(), self.unit());
+        ((-2.0 * a.ln()).sqrt() * (std::f64::consts::TAU * b).cos()) as f32
+    }
+}
+
+fn replace(dir: &Path, name: &str, write: impl FnOnce(&Path) -> Result<()>) -> Result<()> {
+    let tmp = dir.join(format!("{name}.tmp"));
+    write(&tmp)?;
+    std::fs::rename(&tmp, dir.join(name))?;
+    Ok(())
+}
+
+/// Weights (`model.safetensors`), Adam moments (`adam.safetensors`), normalization statistics
+/// if any (`stats.safetensors`: `mean`, `std`) and the run's state (`state.json`), in that
+/// order: the state, which says which step the files are of, comes last.
+pub fn save_checkpoint(dir: &Path, varmap: &VarMap, adam: &Adam, stats: Option<(&[f32], &[f32])>, state: &impl serde::Serialize) -> Result<()> {
+    std::fs::create_dir_all(dir)?;
+    if let Some((mean, std)) = stats {
+        let d = Device::Cpu;
+        let t = std::collections::HashMap::from([("mean".to_string(), Tensor::from_slice(mean, mean.len(), &d)?), ("std".to_string(), Tensor::from_slice(std, std.len(), &d)?)]);
+        replace(dir, "stats.safetensors", |p| candle_core::safetensors::save(&t, p))?;
+    }
+    replace(dir, "model.safetensors", |p| varmap.save(p))?;
+    replace(dir, "adam.safetensors", |p| candle_core::safetensors::save(&adam.state(), p))?;
+    let text = serde_json::to_string_pretty(state).map_err(|e| candle_core::Error::Msg(e.to_string()))?;
+    replace(dir, "state.json", |p| Ok(std::fs::write(p, text)?))
+}

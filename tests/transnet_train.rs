@@ -1,0 +1,46 @@
+//! TransNet training on the real mocap fixtures with a tiny network: the cache takes every
+//! clip, one step reaches every parameter, steps lower the masked-frame loss, the curriculum
+//! grows the mask to every infilled frame, and a checkpointed run resumes where it stopped.
+
+use choreo::data::dataset;
+use choreo::nets::transnet::TransNetConfig;
+use choreo::train::transnet::{Options, Trainer};
+use std::path::Path;
+
+fn fixture_dataset() -> dataset::Dataset {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/mocap");
+    let (mut ds, summary) = dataset::build_all(&dir, TransNetConfig::TINY.frames, |_, _| {}).unwrap();
+    assert_eq!(summary.clips, 3, "the walk, the reach and the grab");
+    // Hold out the HDM05 grab (and its mirror).
+    ds.validation = ds.names.iter().map(|n| n.starts_with("HDM")).collect();
+    ds
+}
+
+fn opts(dir: &Path) -> Options {
+    Options { config: TransNetConfig::TINY, steps: 0, batch: 8, lr: 2e-3, dir: dir.to_path_buf(), checkpoint_every: 5, seed: 3, curriculum: 60, input_noise: 0.0 }
+}
+
+#[test]
+fn a_transnet_step_reaches_every_parameter_and_steps_lower_the_loss() {
+    let ds = fixture_dataset();
+    let dir = std::env::temp_dir().join(format!("choreo-transnet-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let mut t = Trainer::new(&opts(&dir), &ds).unwrap();
+    assert!(t.masked_at(0) < t.masked_at(30) && t.masked_at(30) < t.masked_at(60), "the mask grows");
+    assert_eq!(t.masked_at(60), TransNetConfig::TINY.infilled().len(), "and ends covering every infilled frame");
+    let before = t.validate(&ds).unwrap();
+    let (_, touched) = t.step(&ds).unwrap();
+    assert_eq!(touched, t.adam.var_count(), "every parameter receives a gradient");
+    for _ in 0..150 {
+        t.step(&ds).unwrap();
+    }
+    let after = t.validate(&ds).unwrap();
+    assert!(after.loss < before.loss * 0.7, "validation loss {:.4} → {:.4}", before.loss, after.loss);
+
+    t.checkpoint(&dir).unwrap();
+    let mut resumed = Trainer::new(&opts(&dir), &ds).unwrap();
+    assert_eq!(resumed.state.step, t.state.step);
+    let again = resumed.validate(&ds).unwrap();
+    assert!((again.loss - after.loss).abs() < 1e-5, "{again:?} vs {after:?}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
