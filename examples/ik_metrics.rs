@@ -49,6 +49,15 @@ fn main() {
     if let Ok(v) = std::env::var("LATENT") {
         ik_opts.latent_weight = v.parse().unwrap();
     }
+    if let Ok(v) = std::env::var("LR") {
+        ik_opts.learning_rate = v.parse().unwrap();
+    }
+    if let Ok(v) = std::env::var("CANDIDATES") {
+        ik_opts.candidates = v.parse().unwrap();
+    }
+    if let Ok(v) = std::env::var("FLOOR") {
+        ik_opts.latent_floor = v.parse().unwrap();
+    }
     if let Ok(v) = std::env::var("ITERS") {
         ik_opts.iterations = v.parse().unwrap();
     }

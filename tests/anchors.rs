@@ -59,7 +59,7 @@ fn a_hand_out_of_reach_with_the_feet_wide_apart_is_not_met() {
 
 #[test]
 fn a_hand_on_the_floor_under_a_standing_pelvis_is_a_diagnostic_at_the_pose() {
-    let text = "pose at (3.0, 0, 1.0) {\n  pelvis: here + (0, 0.95, 0)\n  right_hand: here + (-0.1, 0, 0.3)\n  left_foot: here + (0.11, 0, 0)\n  right_foot: here + (-0.11, 0, 0)\n}\n";
+    let text = "pose at (3.0, -0.5) {\n  pelvis: here + (0, 0.90, 0)\n  right_hand: here + (-0.1, 0, 0.3)\n  left_foot: here + (0.11, 0, 0)\n  right_foot: here + (-0.11, 0, 0)\n}\n";
     let out = compile_source("reach.choreo", text.to_string(), None, &Options::default());
     assert!(out.plan.is_none());
     let d = out.diagnostics.iter().find(|d| d.code == "E0008").unwrap_or_else(|| panic!("{:?}", out.diagnostics));

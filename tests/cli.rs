@@ -82,6 +82,28 @@ fn run_with_the_shipped_walknet_refuses_actions_until_transnet_and_writes_nothin
 }
 
 #[test]
+fn plan_reports_each_anchor_pose_and_how_close_it_comes_to_its_keypoints() {
+    let out = choreo(&["plan", "scripts/demo.choreo"]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let err = text(&out.stderr);
+    assert!(err.contains("line 4 `grab`: anchor pose within") && err.contains("right_hand"), "{err}");
+    assert!(err.contains("line 5 `sit on`: anchor pose within") && err.contains("pelvis"), "{err}");
+    assert!(text(&out.stdout).contains("anchor: Some(Anchor("), "the RON carries the pose");
+}
+
+#[test]
+fn keypoints_no_natural_pose_meets_stop_run_with_a_diagnostic_and_no_file() {
+    let script = temp("reach_floor.choreo");
+    std::fs::write(&script, "pose at (3.0, -0.5) {\n  pelvis: here + (0, 0.90, 0)\n  right_hand: here + (-0.1, 0, 0.3)\n  left_foot: here + (0.11, 0, 0)\n  right_foot: here + (-0.11, 0, 0)\n}\n").unwrap();
+    let target = temp("reach_floor.usda");
+    let out = choreo(&["run", script.to_str().unwrap(), "-o", target.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = text(&out.stderr);
+    assert!(err.contains("E0008") && err.contains("cannot be posed") && err.contains("reach_floor.choreo:1:1"), "{err}");
+    assert!(!target.exists());
+}
+
+#[test]
 fn scene_lists_objects_categories_and_what_they_afford() {
     let out = choreo(&["scene"]);
     assert!(out.status.success());

@@ -129,7 +129,7 @@ fn random_bytes_as_scenes_and_sidecars_give_errors_not_panics() {
 
 #[test]
 fn deep_nesting_is_refused_before_it_can_exhaust_the_stack() {
-    let nested = |n: usize| format!("pose at (1, 2) {{ pelvis: {}here{} }}", "(".repeat(n), ")".repeat(n));
+    let nested = |n: usize| format!("pose at (1, 2) {{ pelvis: {}here{} + (0, 0.88, 0) }}", "(".repeat(n), ")".repeat(n));
     // Test threads have 2 MiB stacks: the accepted depth must fit in one.
     let out = common::compile(&nested(choreo::lang::parse::MAX_NESTING - 1));
     assert!(!out.has_errors(), "{:?}", out.diagnostics);

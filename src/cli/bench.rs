@@ -57,3 +57,50 @@ pub fn walknet(checkpoint: Option<&Path>, size: Option<&str>, seconds: f32) -> E
     );
     ExitCode::SUCCESS
 }
+
+/// `choreo bench ik`: the time to solve one anchor pose, median over `runs` solves of each of
+/// four stdlib anchors on the embedded house (grab at 1.0 m and 1.8 m, sit on the couch, lean on
+/// the kitchen table), with the shipped prior.
+pub fn ik(runs: usize) -> ExitCode {
+    use crate::body::joints::joint_index;
+    let prior = match crate::ik::Prior::shipped() {
+        Ok(p) => p,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(1);
+        }
+    };
+    let opts = crate::lang::compile::Options { anchors: false, ..Default::default() };
+    let mut problems = Vec::new();
+    for script in ["walk_to wardrobe\ngrab at 1.0m", "walk_to wardrobe\ngrab at 1.8m", "sit on couch", "lean on kitchen_table"] {
+        let out = crate::lang::compile::compile_source("bench.choreo", script.into(), None, &opts);
+        let Some(act) = out.plan.as_ref().and_then(|p| p.steps.iter().rev().find_map(|s| if let crate::plan::Step::Act(a) = s { Some(a.clone()) } else { None })) else {
+            eprintln!("error: `{script}` did not compile on the embedded house");
+            return ExitCode::from(1);
+        };
+        let kps: Vec<(usize, Vec3)> = act.keypoints.iter().filter_map(|(j, p)| joint_index(j).map(|i| (i, Vec3::from_array(*p)))).collect();
+        problems.push((script.replace('\n', "; "), crate::ik::Problem { seat: crate::ik::seat_of(&kps, 0.0), keypoints: kps, facing: Vec3::from_array(act.facing), floor: 0.0, seed: None }));
+    }
+    let o = crate::ik::Options::default();
+    let mut all = Vec::new();
+    for (name, p) in &problems {
+        let mut times = Vec::new();
+        for _ in 0..runs.max(1) {
+            let t = std::time::Instant::now();
+            if let Err(e) = crate::ik::solve(prior, p, &o) {
+                eprintln!("error: {e}");
+                return ExitCode::from(1);
+            }
+            times.push(t.elapsed().as_secs_f64());
+        }
+        times.sort_by(f64::total_cmp);
+        outln!("{name}: median {:.3} s (min {:.3}, max {:.3})", times[times.len() / 2], times[0], times[times.len() - 1]);
+        all.extend(times);
+    }
+    all.sort_by(f64::total_cmp);
+    outln!(
+        "IK, {} candidates × {} steps: median {:.3} s per anchor over {} solves; decoder {:.2} MFLOP per candidate and step",
+        o.candidates, o.iterations, all[all.len() / 2], all.len(), prior.net.decode_flops() as f64 / 1e6
+    );
+    ExitCode::SUCCESS
+}

@@ -228,6 +228,12 @@ enum DataCommand {
 
 #[derive(Subcommand)]
 enum BenchCommand {
+    /// Inverse kinematics: time to solve one anchor pose.
+    Ik {
+        /// Solves of each of the four anchors.
+        #[arg(long, default_value_t = 5)]
+        runs: usize,
+    },
     /// WalkNet: time per generated frame and real-time factor of a walk.
     Walknet {
         /// A training checkpoint folder (default: the shipped weights).
@@ -361,6 +367,7 @@ pub fn main() -> ExitCode {
             eprintln!("compiled: {} (seed {seed})", plan.summary());
             run_cli::run(plan, walknet.as_deref(), &output, out.scene.as_ref(), engine.params())
         }
+        Command::Bench { what: BenchCommand::Ik { runs } } => bench::ik(runs),
         Command::Bench { what: BenchCommand::Walknet { checkpoint, size, seconds } } => bench::walknet(checkpoint.as_deref(), size.as_deref(), seconds),
         Command::Eval { file, scene, up, format, walknet, engine } if file.extension().is_some_and(|e| e == "choreo") => {
             let common = Common { script: file, scene, up, format };

@@ -44,11 +44,15 @@ pub struct Options {
     pub threshold: f32,
     /// Weight of the pull of the latent toward the prior's origin (per latent dimension).
     pub latent_weight: f64,
+    /// The fraction of `latent_weight` left at the last step.
+    pub latent_floor: f64,
+    /// Adam's learning rate at the first step; it falls along a cosine to 4% of it.
+    pub learning_rate: f64,
 }
 
 impl Default for Options {
     fn default() -> Self {
-        Options { candidates: 8, iterations: 160, threshold: 0.05, latent_weight: W_LATENT }
+        Options { candidates: 8, iterations: 200, threshold: 0.05, latent_weight: W_LATENT, latent_floor: 0.1, learning_rate: 0.05 }
     }
 }
 
@@ -87,8 +91,35 @@ pub fn standing_height(joint: usize) -> f32 {
 }
 
 const FOOT_JOINTS: [usize; 4] = [7, 8, 10, 11];
+/// How far (m) the sole may sink into the floor.
+const SOLE_SLACK: f32 = 0.0;
+
+/// Points of the soles, as (joint, offset from the joint in its rest frame): each foot's heel,
+/// toe tip and inner and outer edge, from the body mesh's vertices near the floor. A foot joint
+/// at its standing height can still be tilted into the floor; these cannot.
+pub fn sole_points() -> &'static [(usize, Vec3)] {
+    static P: std::sync::OnceLock<Vec<(usize, Vec3)>> = std::sync::OnceLock::new();
+    P.get_or_init(|| {
+        let mesh = crate::body::mesh::BodyMesh::get();
+        let rest = &Skeleton::get().rest;
+        let mut out = Vec::new();
+        for (ankle, foot) in [(7usize, 10usize), (8, 11)] {
+            let sole: Vec<usize> = (0..mesh.positions.len())
+                .filter(|&i| [ankle, foot].contains(&(mesh.joints[i][0] as usize)) && mesh.weights[i][0] > 0.5 && mesh.positions[i].y < 0.02)
+                .collect();
+            let pick = |key: &dyn Fn(Vec3) -> f32| sole.iter().copied().max_by(|&a, &b| key(mesh.positions[a]).total_cmp(&key(mesh.positions[b])));
+            for key in [&(|p: Vec3| -p.z) as &dyn Fn(Vec3) -> f32, &|p: Vec3| p.z, &|p: Vec3| p.x, &|p: Vec3| -p.x] {
+                if let Some(i) = pick(key) {
+                    let j = mesh.joints[i][0] as usize;
+                    out.push((j, mesh.positions[i] - rest[j]));
+                }
+            }
+        }
+        out
+    })
+}
 /// How far (m) a foot joint may dip below its standing height before it is "below the floor".
-const FLOOR_SLACK: f32 = 0.01;
+const FLOOR_SLACK: f32 = 0.005;
 /// Weights of the loss terms (see the module doc).
 const W_LATENT: f64 = 1e-3;
 const W_TILT: f64 = 1e-3;
@@ -116,18 +147,10 @@ fn yaw(facing: Vec3) -> f32 {
 
 /// Solve one anchor.
 ///
-/// Runs on a one-thread pool of its own: its tensors are a few dozen numbers, and handing each
-/// small matrix product to the worker threads costs more than it saves (measured: 1.2 s per
-/// solve on the global pool of this two-core machine, 0.37 s on one thread).
+/// Its tensors are a few dozen numbers, so it is fastest on one thread: the `choreo` binary
+/// sets `RAYON_NUM_THREADS=1` for everything but training (see `main.rs`), and callers that
+/// solve many anchors run solves side by side instead (`lang::anchors`).
 pub fn solve(prior: &Prior, problem: &Problem, opts: &Options) -> Result<Solution> {
-    static POOL: std::sync::OnceLock<Option<rayon::ThreadPool>> = std::sync::OnceLock::new();
-    match POOL.get_or_init(|| rayon::ThreadPoolBuilder::new().num_threads(1).build().ok()) {
-        Some(pool) => pool.install(|| solve_here(prior, problem, opts)),
-        None => solve_here(prior, problem, opts),
-    }
-}
-
-fn solve_here(prior: &Prior, problem: &Problem, opts: &Options) -> Result<Solution> {
     let dev = &prior.device;
     let n = opts.candidates.max(1);
     let latent = prior.net.config.latent;
@@ -165,6 +188,11 @@ fn solve_here(prior: &Prior, problem: &Problem, opts: &Options) -> Result<Soluti
     let root = Var::from_vec(root0, (n, 3), dev)?;
     let angles = Var::from_vec(angles0, (n, 3), dev)?;
     let fk = Fk::new(Skeleton::get(), dev)?;
+    let soles = sole_points();
+    let sole_joints: Vec<usize> = soles.iter().map(|s| s.0).collect();
+    let sole_joint_idx = Tensor::from_vec(sole_joints.iter().map(|&j| j as u32).collect::<Vec<_>>(), soles.len(), dev)?;
+    // `[1, s, 1, 3]`: the offsets as rows, to meet row 1 (height) of each joint's rotation.
+    let sole_offsets = Tensor::from_vec(soles.iter().flat_map(|s| s.1.to_array()).collect::<Vec<_>>(), (1, soles.len(), 1, 3), dev)?;
 
     let idx: Vec<u32> = targets.iter().map(|t| t.0 as u32).collect();
     let idx = Tensor::from_vec(idx.clone(), idx.len(), dev)?;
@@ -175,21 +203,26 @@ fn solve_here(prior: &Prior, problem: &Problem, opts: &Options) -> Result<Soluti
     let lowest = Tensor::from_vec(lowest, (1, JOINTS), dev)?;
     let seat_min = problem.seat.map(|s| s + PELVIS_OVER_SEAT_MIN);
 
-    let forward = |z: &Tensor, root: &Tensor, angles: &Tensor| -> Result<(Tensor, Tensor, Tensor)> {
+    // Positions `[n, 24, 3]`, sole heights `[n, soles]`, root rotation, local rotations.
+    let forward = |z: &Tensor, root: &Tensor, angles: &Tensor| -> Result<(Tensor, Tensor, Tensor, Tensor)> {
         let axis = |k: usize, a: usize| about_axis(&angles.narrow(1, k, 1)?.squeeze(1)?, a);
         let r = mat3_mul(&mat3_mul(&axis(0, 1)?, &axis(1, 0)?)?, &axis(2, 2)?)?;
         let local = prior.net.decode(z)?;
-        let pos = fk.positions(&r, root, &local)?;
-        Ok((pos, r, local))
+        let posed = fk.forward(&r, root, &local)?;
+        // Only the soles' heights: row 1 of each joint's rotation times the offset, plus the
+        // joint's height.
+        let up = posed.rotations_of(&sole_joints, dev)?.narrow(2, 1, 1)?.broadcast_mul(&sole_offsets)?.sum(D::Minus1)?.squeeze(2)?;
+        let sole = (posed.positions.index_select(&sole_joint_idx, 1)?.narrow(2, 1, 1)?.squeeze(2)? + up)?;
+        Ok((posed.positions, sole, r, local))
     };
     // Per-candidate loss `[n]`.
-    let losses = |z: &Tensor, root: &Tensor, angles: &Tensor| -> Result<(Tensor, Tensor)> {
-        let (pos, _, _) = forward(z, root, angles)?;
+    let losses = |z: &Tensor, root: &Tensor, angles: &Tensor, latent_weight: f64| -> Result<(Tensor, Tensor)> {
+        let (pos, sole, _, _) = forward(z, root, angles)?;
         let key = if targets.is_empty() { Tensor::zeros(n, DType::F32, dev)? } else { pos.index_select(&idx, 1)?.broadcast_sub(&goal)?.sqr()?.sum(D::Minus1)?.sum(D::Minus1)? };
-        let lat = (z.sqr()?.sum(D::Minus1)? * (opts.latent_weight / latent as f64))?;
+        let lat = (z.sqr()?.sum(D::Minus1)? * (latent_weight / latent as f64))?;
         let tilt = (angles.narrow(1, 1, 2)?.sqr()?.sum(D::Minus1)? * W_TILT)?;
         let heights = pos.narrow(2, 1, 1)?.squeeze(2)?;
-        let under = lowest.broadcast_sub(&heights)?.relu()?.sqr()?.sum(D::Minus1)?;
+        let under = (lowest.broadcast_sub(&heights)?.relu()?.sqr()?.sum(D::Minus1)? + (sole.neg()? + (floor - SOLE_SLACK) as f64)?.relu()?.sqr()?.sum(D::Minus1)?)?;
         let mut total = ((&key + lat)? + tilt)?;
         total = (total + (under * W_FLOOR)?)?;
         if let Some(s) = seat_min {
@@ -202,18 +235,21 @@ fn solve_here(prior: &Prior, problem: &Problem, opts: &Options) -> Result<Soluti
     let mut adam = Adam::new(vec![("z".into(), z.clone()), ("root".into(), root.clone()), ("angles".into(), angles.clone())], 0.05)?;
     let iters = opts.iterations.max(1);
     for i in 0..iters {
-        // Cosine decay from 0.05 to 0.002: big moves first, then settling onto the keypoints.
+        // Cosine decay to 4%: big moves first, then settling onto the keypoints.
         let t = i as f64 / iters as f64;
-        adam.lr = 0.002 + 0.048 * 0.5 * (1.0 + (std::f64::consts::PI * t).cos());
-        let (total, _) = losses(z.as_tensor(), root.as_tensor(), angles.as_tensor())?;
+        adam.lr = opts.learning_rate * (0.04 + 0.96 * 0.5 * (1.0 + (std::f64::consts::PI * t).cos()));
+        // The pull toward the prior's origin relaxes to a tenth: natural poses first, then
+        // the last centimetres to the keypoints.
+        let w = opts.latent_weight * (opts.latent_floor + (1.0 - opts.latent_floor) * (1.0 - t));
+        let (total, _) = losses(z.as_tensor(), root.as_tensor(), angles.as_tensor(), w)?;
         adam.backward_step(&total.sum_all()?)?;
     }
-    let (total, _) = losses(z.as_tensor(), root.as_tensor(), angles.as_tensor())?;
+    let (total, _) = losses(z.as_tensor(), root.as_tensor(), angles.as_tensor(), opts.latent_weight * opts.latent_floor)?;
     let total: Vec<f32> = total.to_vec1()?;
     let best = (0..n).min_by(|&a, &b| total[a].total_cmp(&total[b])).unwrap_or(0);
 
     // The chosen candidate, back in glam.
-    let (_, r, local) = forward(&z.as_tensor().narrow(0, best, 1)?, &root.as_tensor().narrow(0, best, 1)?, &angles.as_tensor().narrow(0, best, 1)?)?;
+    let (_, _, r, local) = forward(&z.as_tensor().narrow(0, best, 1)?, &root.as_tensor().narrow(0, best, 1)?, &angles.as_tensor().narrow(0, best, 1)?)?;
     let m: Vec<f32> = r.flatten_all()?.to_vec1()?;
     let local: Vec<f32> = local.flatten_all()?.to_vec1()?;
     let quat_of = |m: &[f32]| {
@@ -232,11 +268,18 @@ fn solve_here(prior: &Prior, problem: &Problem, opts: &Options) -> Result<Soluti
 
 /// Errors, floor, joint ranges and the verdict of a pose against its problem.
 pub fn judge(prior: &Prior, problem: &Problem, opts: &Options, root: Vec3, rotations: [Quat; JOINTS]) -> Solution {
-    let pos = Skeleton::get().fk(root, &rotations).positions;
+    let world = Skeleton::get().fk(root, &rotations);
+    let pos = world.positions;
     let errors: Vec<(usize, f32)> = problem.keypoints.iter().map(|&(j, p)| (j, pos[j].distance(p + Vec3::Y * standing_height(j)))).collect();
     let mut below = (0.0f32, 0usize);
     for j in 0..JOINTS {
         let depth = if FOOT_JOINTS.contains(&j) { problem.floor + standing_height(j) - FLOOR_SLACK - pos[j].y } else { problem.floor - pos[j].y };
+        if depth > below.0 {
+            below = (depth, j);
+        }
+    }
+    for &(j, offset) in sole_points() {
+        let depth = problem.floor - SOLE_SLACK - (pos[j] + world.rotations[j] * offset).y;
         if depth > below.0 {
             below = (depth, j);
         }

@@ -35,16 +35,67 @@ fn solve_local(key: &Key) -> Result<ik::Solution, String> {
     result
 }
 
-pub(super) fn solve(action: &str, keypoints: &BTreeMap<String, Vec3>, here: Vec3, facing: Vec3, floor: f32, span: Span) -> Result<Anchor, Diagnostic> {
+/// An action waiting for its anchor: solved all together when the script has run, so that
+/// distinct poses are solved on all cores and repeated ones once.
+pub(super) struct Pending {
+    /// Index of the action's step in the plan.
+    pub step: usize,
+    key: Key,
+    turn: Quat,
+    origin: Vec3,
+    action: String,
+    span: Span,
+}
+
+pub(super) fn request(step: usize, action: &str, keypoints: &BTreeMap<String, Vec3>, here: Vec3, facing: Vec3, floor: f32, span: Span) -> Pending {
     let turn = Quat::from_rotation_y(facing.x.atan2(facing.z));
     let origin = Vec3::new(here.x, floor, here.z);
     let key: Key = keypoints
         .iter()
         .filter_map(|(j, p)| joint_index(j).map(|i| (i, (turn.inverse() * (*p - origin) * 1000.0).round().to_array().map(|c| c as i32))))
         .collect();
-    let mut s = solve_local(&key).map_err(|e| Diagnostic::error(codes::IMPOSSIBLE_POSE, format!("the anchor pose of `{action}` could not be solved: {e}")).at(span, "here"))?;
-    s.root = turn * s.root + origin;
-    s.rotations[0] = (turn * s.rotations[0]).normalize();
+    Pending { step, key, turn, origin, action: action.to_string(), span }
+}
+
+/// Solve every pending anchor; attach each to its step, or return its diagnostic, in the
+/// order the actions came.
+pub(super) fn resolve(pending: Vec<Pending>, steps: &mut [plan::Step]) -> Vec<Diagnostic> {
+    let mut distinct: Vec<&Key> = Vec::new();
+    for p in &pending {
+        if !distinct.contains(&&p.key) {
+            distinct.push(&p.key);
+        }
+    }
+    let workers = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1).min(distinct.len()).max(1);
+    std::thread::scope(|s| {
+        for w in 0..workers {
+            let keys: Vec<&Key> = distinct.iter().copied().skip(w).step_by(workers).collect();
+            s.spawn(move || {
+                for k in keys {
+                    let _ = solve_local(k);
+                }
+            });
+        }
+    });
+    let mut diags = Vec::new();
+    for p in pending {
+        match finish(&p) {
+            Ok(anchor) => {
+                if let Some(plan::Step::Act(a)) = steps.get_mut(p.step) {
+                    a.anchor = Some(anchor);
+                }
+            }
+            Err(d) => diags.push(d),
+        }
+    }
+    diags
+}
+
+fn finish(p: &Pending) -> Result<Anchor, Diagnostic> {
+    let (action, span) = (p.action.as_str(), p.span);
+    let mut s = solve_local(&p.key).map_err(|e| Diagnostic::error(codes::IMPOSSIBLE_POSE, format!("the anchor pose of `{action}` could not be solved: {e}")).at(span, "here"))?;
+    s.root = p.turn * s.root + p.origin;
+    s.rotations[0] = (p.turn * s.rotations[0]).normalize();
     let fail = |message: String, help: String| Diagnostic::error(codes::IMPOSSIBLE_POSE, message).at(span, "no natural pose of the body meets these keypoints").help(help);
     match &s.verdict {
         Verdict::Met => {}

@@ -43,6 +43,8 @@ pub(super) struct Run<'c, 's> {
     start: Option<plan::Start>,
     start_facing_given: bool,
     steps: Vec<plan::Step>,
+    /// Actions whose anchor poses are solved when the script has run.
+    anchors: Vec<super::anchors::Pending>,
     body: Dimensions,
 }
 
@@ -65,7 +67,7 @@ struct Approach {
 
 impl<'c, 's> Run<'c, 's> {
     pub(super) fn new(c: &'c mut Compiler, scene: &'s Scene, grid: &'s Grid, seats: &'s SeatCache, main: SourceId, seed: u64) -> Self {
-        Run { c, scene, grid, seats, main, seed, state: None, start: None, start_facing_given: false, steps: Vec::new(), body: MAKEHUMAN }
+        Run { c, scene, grid, seats, main, seed, state: None, start: None, start_facing_given: false, steps: Vec::new(), anchors: Vec::new(), body: MAKEHUMAN }
     }
 
     fn line(&self, span: Span) -> usize {
@@ -128,6 +130,9 @@ impl<'c, 's> Run<'c, 's> {
 
     pub(super) fn finish(mut self) -> Option<Plan> {
         self.state();
+        let pending = std::mem::take(&mut self.anchors);
+        let failed = super::anchors::resolve(pending, &mut self.steps);
+        self.c.diags.extend(failed);
         let mut start = self.start.clone().unwrap();
         if !self.start_facing_given
             && let Some(plan::Step::Walk(w)) = self.steps.iter().find(|s| matches!(s, plan::Step::Walk(_)))
@@ -563,7 +568,6 @@ impl<'c, 's> Run<'c, 's> {
     fn finish_act(&mut self, span: Span, action: String, object: Option<usize>, frame: Frame, keypoints: BTreeMap<String, Vec3>, hold: f32, start_pos: Vec3) -> Result<(), Diagnostic> {
         let line = self.line(span);
         let here = frame.here;
-        let anchor = if self.c.anchors { Some(super::anchors::solve(&action, &keypoints, here, frame.forward, self.scene.floor_height, span)?) } else { None };
         if here.with_y(0.0).distance(start_pos.with_y(0.0)) > APPROACH_MIN {
             let label = format!("the place to `{action}` at {}", self.scene.describe_floor_point(here));
             let walk = self.plan_walk(&[], &Destination::Around(here, ACTION_SNAP), &[span], &[label], span)?;
@@ -575,6 +579,9 @@ impl<'c, 's> Run<'c, 's> {
         let st = self.state.as_mut().unwrap();
         st.pos = here;
         st.facing = frame.forward;
+        if self.c.anchors {
+            self.anchors.push(super::anchors::request(self.steps.len(), &action, &keypoints, here, frame.forward, self.scene.floor_height, span));
+        }
         self.steps.push(plan::Step::Act(plan::Act {
             line,
             action,
@@ -583,7 +590,7 @@ impl<'c, 's> Run<'c, 's> {
             facing: p3(frame.forward),
             keypoints: keypoints.into_iter().map(|(k, v)| (k, p3(v))).collect(),
             hold: plan::round(hold),
-            anchor,
+            anchor: None,
         }));
         Ok(())
     }
