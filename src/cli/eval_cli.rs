@@ -49,8 +49,8 @@ struct WalkEnd {
     seconds: f32,
 }
 
-pub fn script(plan: &crate::plan::Plan, scene: &crate::scene::Scene, weights: Option<&Path>, params: crate::engine::run::EngineParams, json: bool) -> ExitCode {
-    let model = match super::run_cli::load_model(weights) {
+pub fn script(plan: &crate::plan::Plan, scene: &crate::scene::Scene, (weights, transnet): (Option<&Path>, Option<&Path>), params: crate::engine::run::EngineParams, json: bool) -> ExitCode {
+    let model = match super::run_cli::load_model(weights, transnet) {
         Ok(m) => m,
         Err(e) => {
             eprintln!("error: {e}");

@@ -88,6 +88,9 @@ struct EngineArgs {
     /// Blend of WalkNet's overlapping forecasts, in frames (0: keep each call's first frame).
     #[arg(long, default_value_t = crate::engine::walk::WalkParams::default().blend)]
     blend: f32,
+    /// TransNet weights: a `choreo train transnet` checkpoint folder (needed for actions and waits).
+    #[arg(long)]
+    transnet: Option<PathBuf>,
 }
 
 impl EngineArgs {
@@ -365,7 +368,7 @@ pub fn main() -> ExitCode {
             let output = output.unwrap_or_else(|| common.script.with_extension("usda"));
             let seed = seed.unwrap_or(plan.seed);
             eprintln!("compiled: {} (seed {seed})", plan.summary());
-            run_cli::run(plan, walknet.as_deref(), &output, out.scene.as_ref(), engine.params())
+            run_cli::run(plan, (walknet.as_deref(), engine.transnet.as_deref()), &output, out.scene.as_ref(), engine.params())
         }
         Command::Bench { what: BenchCommand::Ik { runs } } => bench::ik(runs),
         Command::Bench { what: BenchCommand::Walknet { checkpoint, size, seconds } } => bench::walknet(checkpoint.as_deref(), size.as_deref(), seconds),
@@ -374,7 +377,7 @@ pub fn main() -> ExitCode {
             let out = compile(&common);
             report(&out, Format::Human);
             let (Some(plan), Some(scene)) = (&out.plan, &out.scene) else { return exit(&out) };
-            eval_cli::script(plan, scene, walknet.as_deref(), engine.params(), format == Format::Json)
+            eval_cli::script(plan, scene, (walknet.as_deref(), engine.transnet.as_deref()), engine.params(), format == Format::Json)
         }
         Command::Eval { file, scene, up, format, .. } => eval_cli::run(&file, scene.as_deref(), up.map(Into::into), format == Format::Json),
         Command::Convert { clip, output, up } => convert::run(&clip, &output, matches!(up, Up::Z)),

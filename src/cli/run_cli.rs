@@ -3,7 +3,8 @@
 use super::write_atomically;
 use crate::body::mesh::BodyMesh;
 use crate::engine::run::run as run_plan;
-use crate::engine::run::EngineParams;
+use crate::engine::run::{EngineParams, Models};
+use crate::engine::transition::TransModel;
 use crate::engine::walk::WalkModel;
 use crate::export::{self, Take};
 use crate::plan::Plan;
@@ -11,20 +12,25 @@ use crate::scene::Scene;
 use std::path::Path;
 use std::process::ExitCode;
 
-/// A checkpoint folder's WalkNet, or the shipped one.
-pub fn load_model(weights: Option<&Path>) -> Result<WalkModel, String> {
-    match weights {
-        Some(dir) => WalkModel::load(dir).map_err(|e| format!("WalkNet weights in `{}`: {e}", dir.display())),
-        None => WalkModel::shipped().map_err(|e| format!("the shipped WalkNet: {e}")),
-    }
+/// A checkpoint folder's WalkNet, or the shipped one; a TransNet checkpoint if given.
+pub fn load_model(weights: Option<&Path>, transnet: Option<&Path>) -> Result<Models, String> {
+    let walk = match weights {
+        Some(dir) => WalkModel::load(dir).map_err(|e| format!("WalkNet weights in `{}`: {e}", dir.display()))?,
+        None => WalkModel::shipped().map_err(|e| format!("the shipped WalkNet: {e}"))?,
+    };
+    let trans = match transnet {
+        Some(dir) => Some(TransModel::load(dir).map_err(|e| format!("TransNet weights in `{}`: {e}", dir.display()))?),
+        None => None,
+    };
+    Ok(Models { walk, trans })
 }
 
-pub fn run(plan: &Plan, weights: Option<&Path>, output: &Path, scene: Option<&Scene>, params: EngineParams) -> ExitCode {
+pub fn run(plan: &Plan, (weights, transnet): (Option<&Path>, Option<&Path>), output: &Path, scene: Option<&Scene>, params: EngineParams) -> ExitCode {
     if !export::writable(output) {
         eprintln!("error: `{}`: choreo writes .usda, .bvh, .npz and .html", output.display());
         return ExitCode::from(1);
     }
-    let model = match load_model(weights) {
+    let model = match load_model(weights, transnet) {
         Ok(m) => m,
         Err(e) => {
             eprintln!("error: {e}");

@@ -5,3 +5,4 @@ pub mod run;
 pub mod walk;
 pub mod contact;
 pub mod smooth;
+pub mod transition;

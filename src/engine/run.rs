@@ -1,20 +1,26 @@
-//! Executing a plan. So far its walks: each `Walk` step's goals are followed with WalkNet from
-//! a seed walk placed at the start. Actions and waits need TransNet (transitions into and out
-//! of anchor poses), which is not built yet: a plan with them is refused, not faked.
+//! Executing a plan (paper §3.7): each `Walk` step's goals are followed with WalkNet from a
+//! seed walk placed at the start; each action is a TransNet transition from the last frames
+//! into its anchor pose, the hold, and a transition out — into a walking pose from the data
+//! placed `WALK_OUT` along the next path, straight into the next anchor when the next action
+//! follows at the same place, or into a standing pose before a wait and at the end. Without
+//! TransNet weights a plan with actions or waits is refused before any work, not faked.
 
 use super::contact::{lock_feet, FootLock};
+use super::transition::TransModel;
 use super::walk::{follow, place_seed, WalkModel, WalkParams};
 use crate::motion::Motion;
 use crate::nav::Goal;
 use crate::plan::{Plan, Step};
-use glam::Vec3;
+use glam::{Quat, Vec3};
 
 const SEED: &[u8] = include_bytes!("../../assets/motion/seed_walk.npz");
 
 #[derive(Debug, thiserror::Error)]
 pub enum EngineError {
-    #[error("line {line}: {what} needs TransNet (transitions into and out of poses), which is not built yet; plans of `walk_to` statements run")]
+    #[error("line {line}: {what} needs TransNet (transitions into and out of poses), whose weights do not ship yet; pass a checkpoint with `--transnet DIR` (`choreo train transnet`), or run plans of `walk_to` statements")]
     NotBuilt { line: usize, what: String },
+    #[error("line {line}: `{action}` has no anchor pose in the plan (compiled without anchors?)")]
+    NoAnchor { line: usize, action: String },
     #[error("line {line}: WalkNet did not reach goal {goal} of {goals} of this walk")]
     Stuck { line: usize, goal: usize, goals: usize },
     #[error("{0}")]
@@ -58,36 +64,139 @@ impl Default for EngineParams {
 /// σ of the smoothing, in frames (tuned with `examples/walk_metrics.rs`).
 pub const DEFAULT_SMOOTHING: f32 = 1.5;
 
-pub fn run(plan: &Plan, model: &WalkModel, params: EngineParams) -> Result<Performance, EngineError> {
+/// The networks a plan runs on.
+pub struct Models {
+    pub walk: WalkModel,
+    /// Needed for actions and waits.
+    pub trans: Option<TransModel>,
+}
+
+/// How far along the next path (metres) the walking pose that ends a transition out is placed.
+pub const WALK_OUT: f32 = 0.6;
+
+/// A pose in the scene: pelvis position and local rotations.
+type Pose = (Vec3, [Quat; crate::body::JOINTS]);
+
+fn anchor_pose(a: &crate::plan::Act) -> Result<Pose, EngineError> {
+    let anchor = a.anchor.as_ref().ok_or_else(|| EngineError::NoAnchor { line: a.line, action: a.action.clone() })?;
+    let mut rot = [Quat::IDENTITY; crate::body::JOINTS];
+    for (j, q) in anchor.rotations.iter().take(crate::body::JOINTS).enumerate() {
+        rot[j] = Quat::from_xyzw(q[0], q[1], q[2], q[3]).normalize();
+    }
+    Ok((Vec3::from_array(anchor.root), rot))
+}
+
+/// A standing pose where the body is, facing the way it faces: the inverse-kinematics anchor
+/// of the feet under the hips and the pelvis at standing height.
+fn standing_pose(m: &Motion, floor: f32) -> Result<Pose, EngineError> {
+    let last = m.len() - 1;
+    let here = Vec3::new(m.root[last].x, floor, m.root[last].z);
+    let facing = (m.rotations[last][0] * Vec3::Z).with_y(0.0).normalize_or(Vec3::Z);
+    let right = Vec3::Y.cross(facing).normalize_or(Vec3::X) * -1.0;
+    let b = crate::body::dimensions::MAKEHUMAN;
+    let keypoints = vec![(0, here + Vec3::Y * b.pelvis_height), (10, here - right * 0.11), (11, here + right * 0.11)];
+    let prior = crate::ik::Prior::shipped()?;
+    let s = crate::ik::solve(prior, &crate::ik::Problem { keypoints, facing, floor, seat: None, seed: None }, &crate::ik::Options::default())?;
+    Ok((s.root, s.rotations))
+}
+
+fn append(all: &mut Motion, m: Motion) {
+    all.root.extend(m.root);
+    all.rotations.extend(m.rotations);
+}
+
+pub fn run(plan: &Plan, models: &Models, params: EngineParams) -> Result<Performance, EngineError> {
     // Refuse before spending any time on the walks.
+    if models.trans.is_none() {
+        for step in &plan.steps {
+            match step {
+                Step::Act(a) => return Err(EngineError::NotBuilt { line: a.line, what: format!("`{}`", a.action) }),
+                Step::Wait(w) => return Err(EngineError::NotBuilt { line: w.line, what: "`wait`".into() }),
+                Step::Walk(_) => {}
+            }
+        }
+    }
     for step in &plan.steps {
-        match step {
-            Step::Act(a) => return Err(EngineError::NotBuilt { line: a.line, what: format!("`{}`", a.action) }),
-            Step::Wait(w) => return Err(EngineError::NotBuilt { line: w.line, what: "`wait`".into() }),
-            Step::Walk(_) => {}
+        if let Step::Act(a) = step {
+            anchor_pose(a)?;
         }
     }
     let start = Vec3::from_array(plan.start.position);
     let facing = Vec3::from_array(plan.start.facing);
-    let seed = place_seed(&seed_walk(), start, facing);
+    let walking = seed_walk();
+    let seed = place_seed(&walking, start, facing);
     let mut all = seed.clone();
     let k = seed.len();
     let mut segments = Vec::new();
-    for step in &plan.steps {
+    let floor = plan.scene.floor_height;
+    let fps = all.fps;
+    let mut standing = false;
+    for (i, step) in plan.steps.iter().enumerate() {
+        let begin = all.len();
         match step {
             Step::Walk(w) => {
                 let goals = walking_goals(w);
-                let (m, reached) = follow(model, &all, &goals, params.walk)?;
-                segments.push(Segment { line: w.line, frames: all.len() - k..all.len() - k + m.len() });
-                all.root.extend(m.root);
-                all.rotations.extend(m.rotations);
+                let (m, reached) = follow(&models.walk, &all, &goals, params.walk)?;
+                append(&mut all, m);
+                segments.push(Segment { line: w.line, frames: begin - k..all.len() - k });
                 if reached < goals.len() {
                     return Err(EngineError::Stuck { line: w.line, goal: reached + 1, goals: goals.len() });
                 }
+                standing = false;
             }
-            Step::Act(a) => return Err(EngineError::NotBuilt { line: a.line, what: format!("`{}`", a.action) }),
-            Step::Wait(w) => return Err(EngineError::NotBuilt { line: w.line, what: "`wait`".into() }),
+            Step::Act(a) => {
+                let trans = models.trans.as_ref().expect("checked above");
+                let (root, rot) = anchor_pose(a)?;
+                let into = trans.transition(&all, root, &rot)?;
+                append(&mut all, into);
+                for _ in 0..(a.hold * fps).round() as usize {
+                    all.push(root, rot);
+                }
+                // Out: into the next walk's first steps, or standing if nothing follows here.
+                match plan.steps.get(i + 1) {
+                    Some(Step::Walk(next)) => {
+                        let along = next.path.get(1).map(|p| Vec3::from_array(*p) - Vec3::from_array(next.from)).unwrap_or(Vec3::from_array(a.facing)).with_y(0.0).normalize_or(Vec3::from_array(a.facing));
+                        let from = Vec3::from_array(next.from);
+                        let placed = place_seed(&walking, from + along * WALK_OUT, along);
+                        let last = placed.len() - 1;
+                        let out = trans.transition(&all, placed.root[last], &placed.rotations[last])?;
+                        append(&mut all, out);
+                        standing = false;
+                    }
+                    Some(Step::Act(_)) => standing = false,
+                    _ => {
+                        let (r, q) = standing_pose(&all, floor)?;
+                        let t = trans.transition(&all, r, &q)?;
+                        append(&mut all, t);
+                        standing = true;
+                    }
+                }
+                segments.push(Segment { line: a.line, frames: begin - k..all.len() - k });
+            }
+            Step::Wait(w) => {
+                let trans = models.trans.as_ref().expect("checked above");
+                if !standing {
+                    let (r, q) = standing_pose(&all, floor)?;
+                    let t = trans.transition(&all, r, &q)?;
+                        append(&mut all, t);
+                    standing = true;
+                }
+                let last = all.len() - 1;
+                let (r, q) = (all.root[last], all.rotations[last]);
+                for _ in 0..(w.duration * fps).round() as usize {
+                    all.push(r, q);
+                }
+                segments.push(Segment { line: w.line, frames: begin - k..all.len() - k });
+            }
         }
+    }
+    // A script that ends walking ends standing.
+    if !standing && plan.steps.iter().any(|s| !matches!(s, Step::Walk(_)))
+        && let Some(trans) = models.trans.as_ref()
+    {
+        let (r, q) = standing_pose(&all, floor)?;
+        let t = trans.transition(&all, r, &q)?;
+                        append(&mut all, t);
     }
     // Smoothed with the seed in front, so that the first frames have their past.
     let all = super::smooth::smooth(&all, params.smoothing);

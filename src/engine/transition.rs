@@ -1,0 +1,81 @@
+//! Transitions with TransNet (paper §3.6–3.7): from the last frames of what the body is doing
+//! into a target pose (an action's anchor, a walking pose placed along the next path, a
+//! standing pose), infilling the frames between, in the target's canonical frame (the target at
+//! the origin facing +Z).
+
+use crate::motion::canonical::Canonical;
+use crate::motion::features::{decode_frame, encode_frame, FEATURES};
+use crate::motion::Motion;
+use crate::nets::transnet::{TransNet, TransNetConfig};
+use candle_core::{DType, Device, Result, Tensor};
+use candle_nn::{VarBuilder, VarMap};
+use glam::{Quat, Vec3};
+use std::path::Path;
+
+pub struct TransModel {
+    pub net: TransNet,
+    mean: Vec<f32>,
+    std: Vec<f32>,
+    device: Device,
+}
+
+impl TransModel {
+    /// A training checkpoint (`choreo train transnet --out DIR`).
+    pub fn load(dir: &Path) -> Result<TransModel> {
+        let state: crate::train::transnet::State = serde_json::from_str(&std::fs::read_to_string(dir.join("state.json"))?).map_err(|e| candle_core::Error::Msg(e.to_string()))?;
+        let device = Device::Cpu;
+        let mut varmap = VarMap::new();
+        let net = TransNet::new(state.config, VarBuilder::from_varmap(&varmap, DType::F32, &device))?;
+        varmap.load(dir.join("model.safetensors"))?;
+        let stats = candle_core::safetensors::load(dir.join("stats.safetensors"), &device)?;
+        Ok(TransModel { net, mean: stats["mean"].to_vec1()?, std: stats["std"].to_vec1()?, device })
+    }
+
+    /// Random weights (tests, benchmarks).
+    pub fn untrained(config: TransNetConfig) -> Result<TransModel> {
+        let device = Device::Cpu;
+        let varmap = VarMap::new();
+        let net = TransNet::new(config, VarBuilder::from_varmap(&varmap, DType::F32, &device))?;
+        Ok(TransModel { net, mean: vec![0.0; FEATURES], std: vec![1.0; FEATURES], device })
+    }
+
+    /// The frames from the end of `m` (at least the seed's length) into the target pose: the
+    /// infilled frames, then the target itself.
+    pub fn transition(&self, m: &Motion, target_root: Vec3, target: &[Quat; crate::body::JOINTS]) -> Result<Motion> {
+        let c = self.net.config;
+        if m.len() < c.seed {
+            return Err(candle_core::Error::Msg(format!("a transition needs {} frames before it, got {}", c.seed, m.len())));
+        }
+        let goal = Motion { fps: m.fps, root: vec![target_root], rotations: vec![*target] };
+        let canon = Canonical::of_frame(&goal, 0);
+        let start = m.len() - c.seed;
+        let before = canon.apply(&Motion { fps: m.fps, root: m.root[start..].to_vec(), rotations: m.rotations[start..].to_vec() });
+        let anchor = canon.apply(&goal);
+        let mut data = vec![0f32; c.frames * FEATURES];
+        let mut put = |i: usize, f: [f32; FEATURES]| {
+            for k in 0..FEATURES {
+                data[i * FEATURES + k] = (f[k] - self.mean[k]) / self.std[k];
+            }
+        };
+        for i in 0..c.seed {
+            put(i, encode_frame(before.root[i], &before.rotations[i]));
+        }
+        put(c.frames - 1, encode_frame(anchor.root[0], &anchor.rotations[0]));
+        let mask: Vec<f32> = (0..c.frames).map(|i| if c.infilled().contains(&i) { 1.0 } else { 0.0 }).collect();
+        let x = Tensor::from_vec(data, (1, c.frames, FEATURES), &self.device)?;
+        let mask = Tensor::from_vec(mask, (1, c.frames, 1), &self.device)?;
+        let y = self.net.forward(&x, &mask)?.get(0)?.to_vec2::<f32>()?;
+        let mut out = Motion::new(m.fps);
+        for row in &y[c.infilled()] {
+            let mut f = [0.0; FEATURES];
+            for k in 0..FEATURES {
+                f[k] = row[k] * self.std[k] + self.mean[k];
+            }
+            canon.invert_features(&mut f);
+            let (r, q) = decode_frame(&f);
+            out.push(r, q);
+        }
+        out.push(target_root, *target);
+        Ok(out)
+    }
+}
