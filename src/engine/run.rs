@@ -36,6 +36,26 @@ pub fn seed_walk() -> Motion {
 pub struct Performance {
     pub motion: Motion,
     pub segments: Vec<Segment>,
+    /// The same frames, finer: what the engine did in each stretch.
+    pub phases: Vec<Phase>,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PhaseKind {
+    Walk,
+    /// TransNet into an action's anchor (its infilled frames, then the anchor frame).
+    Into,
+    Hold,
+    /// TransNet out of a hold: into walking, or into a standing pose.
+    Out,
+    Wait,
+}
+
+#[derive(Clone, Debug)]
+pub struct Phase {
+    pub line: usize,
+    pub kind: PhaseKind,
+    pub frames: std::ops::Range<usize>,
 }
 
 /// Frames `frames` of the motion perform the statement on `line`.
@@ -131,6 +151,12 @@ pub fn run(plan: &Plan, models: &Models, params: EngineParams) -> Result<Perform
     let floor = plan.scene.floor_height;
     let fps = all.fps;
     let mut standing = false;
+    let mut phases: Vec<Phase> = Vec::new();
+    let mark = |phases: &mut Vec<Phase>, line: usize, kind: PhaseKind, from: usize, to: usize| {
+        if to > from {
+            phases.push(Phase { line, kind, frames: from - k..to - k });
+        }
+    };
     for (i, step) in plan.steps.iter().enumerate() {
         let begin = all.len();
         match step {
@@ -138,6 +164,7 @@ pub fn run(plan: &Plan, models: &Models, params: EngineParams) -> Result<Perform
                 let goals = walking_goals(w);
                 let (m, reached) = follow(&models.walk, &all, &goals, params.walk)?;
                 append(&mut all, m);
+                mark(&mut phases, w.line, PhaseKind::Walk, begin, all.len());
                 segments.push(Segment { line: w.line, frames: begin - k..all.len() - k });
                 if reached < goals.len() {
                     return Err(EngineError::Stuck { line: w.line, goal: reached + 1, goals: goals.len() });
@@ -149,9 +176,13 @@ pub fn run(plan: &Plan, models: &Models, params: EngineParams) -> Result<Perform
                 let (root, rot) = anchor_pose(a)?;
                 let into = trans.transition(&all, root, &rot)?;
                 append(&mut all, into);
+                mark(&mut phases, a.line, PhaseKind::Into, begin, all.len());
+                let held = all.len();
                 for _ in 0..(a.hold * fps).round() as usize {
                     all.push(root, rot);
                 }
+                mark(&mut phases, a.line, PhaseKind::Hold, held, all.len());
+                let out_from = all.len();
                 // Out: into the next walk's first steps, or standing if nothing follows here.
                 match plan.steps.get(i + 1) {
                     Some(Step::Walk(next)) => {
@@ -171,6 +202,7 @@ pub fn run(plan: &Plan, models: &Models, params: EngineParams) -> Result<Perform
                         standing = true;
                     }
                 }
+                mark(&mut phases, a.line, PhaseKind::Out, out_from, all.len());
                 segments.push(Segment { line: a.line, frames: begin - k..all.len() - k });
             }
             Step::Wait(w) => {
@@ -178,14 +210,17 @@ pub fn run(plan: &Plan, models: &Models, params: EngineParams) -> Result<Perform
                 if !standing {
                     let (r, q) = standing_pose(&all, floor)?;
                     let t = trans.transition(&all, r, &q)?;
-                        append(&mut all, t);
+                    append(&mut all, t);
                     standing = true;
+                    mark(&mut phases, w.line, PhaseKind::Out, begin, all.len());
                 }
                 let last = all.len() - 1;
                 let (r, q) = (all.root[last], all.rotations[last]);
+                let waited = all.len();
                 for _ in 0..(w.duration * fps).round() as usize {
                     all.push(r, q);
                 }
+                mark(&mut phases, w.line, PhaseKind::Wait, waited, all.len());
                 segments.push(Segment { line: w.line, frames: begin - k..all.len() - k });
             }
         }
@@ -196,7 +231,13 @@ pub fn run(plan: &Plan, models: &Models, params: EngineParams) -> Result<Perform
     {
         let (r, q) = standing_pose(&all, floor)?;
         let t = trans.transition(&all, r, &q)?;
-                        append(&mut all, t);
+        let from = all.len();
+        append(&mut all, t);
+        let line = plan.steps.last().map(|s| s.line()).unwrap_or(0);
+        mark(&mut phases, line, PhaseKind::Out, from, all.len());
+        if let Some(s) = segments.last_mut() {
+            s.frames.end = all.len() - k;
+        }
     }
     // Smoothed with the seed in front, so that the first frames have their past.
     let all = super::smooth::smooth(&all, params.smoothing);
@@ -204,7 +245,7 @@ pub fn run(plan: &Plan, models: &Models, params: EngineParams) -> Result<Perform
     if let Some(lock) = params.foot_lock {
         motion = lock_feet(&motion, plan.scene.floor_height, lock);
     }
-    Ok(Performance { motion, segments })
+    Ok(Performance { motion, segments, phases })
 }
 
 /// The goals WalkNet follows for a walk. The plan's last goal faces the way the body should end

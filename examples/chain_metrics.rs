@@ -1,0 +1,97 @@
+//! Issue 6's measurements of a TransNet checkpoint on chained scripts: foot skate over the
+//! transition frames (paper §4.3, right-toe vertex and toe joint), each anchor's keypoint error
+//! over its hold frames, the pelvis and feet while sitting, the joint-speed jump at every join
+//! between phases, and the real-time factor.
+//! `cargo run --release --example chain_metrics -- TRANSNET_DIR [SCRIPT ...]` (default: the
+//! example scripts in `scripts/`).
+use choreo::body::joints::{joint_index, JOINT_NAMES};
+use choreo::body::{mesh::BodyMesh, Skeleton, JOINTS};
+use choreo::engine::run::{run, EngineParams, Models, PhaseKind};
+use choreo::engine::transition::TransModel;
+use choreo::engine::walk::WalkModel;
+use choreo::eval::skate::{foot_skate, joint_skate};
+use choreo::lang::compile::{compile_path, Options};
+use choreo::plan::Step;
+use glam::Vec3;
+use std::path::Path;
+
+fn main() {
+    let mut args = std::env::args().skip(1);
+    let dir = args.next().expect("a TransNet checkpoint folder");
+    let mut scripts: Vec<String> = args.collect();
+    if scripts.is_empty() {
+        scripts = ["demo", "grab_three_heights", "long_chain"].iter().map(|s| format!("scripts/{s}.choreo")).collect();
+    }
+    let models = Models { walk: WalkModel::shipped().unwrap(), trans: Some(TransModel::load(Path::new(&dir)).unwrap()) };
+    let skel = Skeleton::get();
+    let mesh = BodyMesh::get();
+    let toe = choreo::eval::right_toe_vertex(mesh);
+    for script in &scripts {
+        let out = compile_path(Path::new(script), &Options::default());
+        let Some(plan) = out.plan else {
+            println!("{script}: does not compile");
+            continue;
+        };
+        let t = std::time::Instant::now();
+        let p = match run(&plan, &models, EngineParams::default()) {
+            Ok(p) => p,
+            Err(e) => {
+                println!("{script}: {e}");
+                continue;
+            }
+        };
+        let took = t.elapsed().as_secs_f64();
+        let m = &p.motion;
+        let floor = plan.scene.floor_height;
+        let pos = m.positions(skel);
+        let vertex = choreo::eval::vertex_track(m, mesh, skel, toe);
+        // Skate over transition frames (each transition's own track, weighted by its length).
+        let (mut sv, mut sj, mut n) = (0.0, 0.0, 0usize);
+        for ph in p.phases.iter().filter(|ph| matches!(ph.kind, PhaseKind::Into | PhaseKind::Out)) {
+            let r = ph.frames.clone();
+            let len = r.len();
+            sv += foot_skate(&vertex[r.clone()], floor) * len as f32;
+            sj += joint_skate(&pos[r].iter().map(|f| f[11]).collect::<Vec<_>>()) * len as f32;
+            n += len;
+        }
+        println!("{script}: {} frames ({:.1} s) in {took:.1} s, real-time ×{:.1}; transitions {n} frames: foot skate {:.2} cm/frame (toe vertex), {:.2} (toe joint)", m.len(), m.duration(), m.duration() as f64 / took, sv / n.max(1) as f32, sj / n.max(1) as f32);
+        // Anchors over their holds.
+        let acts: Vec<&choreo::plan::Act> = plan.steps.iter().filter_map(|s| if let Step::Act(a) = s { Some(a) } else { None }).collect();
+        let holds: Vec<_> = p.phases.iter().filter(|ph| ph.kind == PhaseKind::Hold).collect();
+        for (a, h) in acts.iter().zip(&holds) {
+            let mut worst = (0.0f32, "");
+            for f in h.frames.clone() {
+                for (j, kp) in &a.keypoints {
+                    let i = joint_index(j).unwrap();
+                    let want = Vec3::from_array(*kp) + Vec3::Y * choreo::ik::standing_height(i);
+                    let e = pos[f][i].distance(want);
+                    if e > worst.0 {
+                        worst = (e, JOINT_NAMES[i]);
+                    }
+                }
+            }
+            let mut line = format!("  line {} `{}`: keypoints within {:.1} cm over the hold (worst {})", a.line, a.action, worst.0 * 100.0, worst.1);
+            if a.action == "sit on" && let Some(kp) = a.keypoints.get("pelvis") {
+                let dev = h.frames.clone().map(|f| (pos[f][0].y - kp[1]).abs()).fold(0.0, f32::max);
+                let feet = h.frames.clone().map(|f| [10, 11].iter().map(|&j| pos[f][j].y - floor - choreo::ik::standing_height(j)).fold(0.0, f32::max)).fold(0.0, f32::max);
+                line += &format!("; pelvis within {:.1} cm of seat + offset, feet at most {:.1} cm off the floor", dev * 100.0, feet * 100.0);
+            }
+            println!("{line}");
+        }
+        // Joins: the fastest joint speed at each join against the fastest within its neighbours.
+        let speed = |f: usize| (0..JOINTS).map(|j| pos[f][j].distance(pos[f - 1][j])).fold(0.0, f32::max);
+        let mut worst = (0.0f32, 0usize);
+        for w in p.phases.windows(2) {
+            let join = w[1].frames.start;
+            if join == 0 || join >= m.len() {
+                continue;
+            }
+            let inside = w.iter().flat_map(|ph| (ph.frames.start + 1..ph.frames.end).filter(|&f| f != join)).map(speed).fold(1e-6, f32::max);
+            let ratio = speed(join) / inside;
+            if ratio > worst.0 {
+                worst = (ratio, w[1].line);
+            }
+        }
+        println!("  joins: the largest jump is {:.2}× the fastest joint speed within the neighbouring phases (line {})", worst.0, worst.1);
+    }
+}
