@@ -73,24 +73,9 @@ pub fn build(dir: &Path, progress: impl Fn(usize, usize)) -> Result<(Dataset, Su
         if m.len() < 61 {
             continue;
         }
-        let (speed, turn) = clip_stats(&m);
-        summary.speed_range = (summary.speed_range.0.min(speed), summary.speed_range.1.max(speed));
-        summary.turn_range_deg_per_s = (summary.turn_range_deg_per_s.0.min(turn), summary.turn_range_deg_per_s.1.max(turn));
-        summary.minutes += m.duration() / 60.0;
-        summary.clips += 1;
-        let val = i % 10 == 9;
-        for (k, clip) in [m.clone(), mirror(&m)].into_iter().enumerate() {
-            let c = Canonical::of_frame(&clip, clip.len() - 1).apply(&clip);
-            ds.frames.extend(encode(&c));
-            ds.starts.push(ds.frames.len());
-            ds.validation.push(val);
-            ds.names.push(format!("{}{}", f.file_name().unwrap().to_string_lossy(), if k == 1 { " (mirrored)" } else { "" }));
-        }
-        if val { summary.validation_clips += 1 } else { summary.train_clips += 1 }
+        ds.add_clip(&mut summary, &f.file_name().unwrap_or_default().to_string_lossy(), &m, i % 10 == 9);
     }
-    // Normalization over training frames.
-    let training: Vec<&[f32; FEATURES]> = (0..ds.validation.len()).filter(|&c| !ds.validation[c]).flat_map(|c| &ds.frames[ds.starts[c]..ds.starts[c + 1]]).collect();
-    (ds.mean, ds.std) = mean_and_std(training);
+    ds.measure();
     Ok((ds, summary))
 }
 
@@ -112,6 +97,29 @@ pub fn mean_and_std<'a>(frames: impl IntoIterator<Item = &'a [f32; FEATURES]>) -
 }
 
 impl Dataset {
+    /// A clip and its mirror, each canonicalized to its last frame, counted in the summary.
+    fn add_clip(&mut self, summary: &mut Summary, name: &str, m: &Motion, validation: bool) {
+        let (speed, turn) = clip_stats(m);
+        summary.speed_range = (summary.speed_range.0.min(speed), summary.speed_range.1.max(speed));
+        summary.turn_range_deg_per_s = (summary.turn_range_deg_per_s.0.min(turn), summary.turn_range_deg_per_s.1.max(turn));
+        summary.minutes += m.duration() / 60.0;
+        summary.clips += 1;
+        for (k, clip) in [m.clone(), mirror(m)].into_iter().enumerate() {
+            let c = Canonical::of_frame(&clip, clip.len() - 1).apply(&clip);
+            self.frames.extend(encode(&c));
+            self.starts.push(self.frames.len());
+            self.validation.push(validation);
+            self.names.push(format!("{name}{}", if k == 1 { " (mirrored)" } else { "" }));
+        }
+        if validation { summary.validation_clips += 1 } else { summary.train_clips += 1 }
+    }
+
+    /// Normalization over the training frames.
+    fn measure(&mut self) {
+        let training: Vec<&[f32; FEATURES]> = (0..self.validation.len()).filter(|&c| !self.validation[c]).flat_map(|c| &self.frames[self.starts[c]..self.starts[c + 1]]).collect();
+        (self.mean, self.std) = mean_and_std(training);
+    }
+
     pub fn save(&self, path: &Path) -> Result<(), DataError> {
         use safetensors::tensor::{Dtype, TensorView};
         let f = |v: &[f32]| v.iter().flat_map(|x| x.to_le_bytes()).collect::<Vec<u8>>();
@@ -177,22 +185,8 @@ pub fn build_all(dir: &Path, min_frames: usize, progress: impl Fn(usize, usize) 
         if m.len() < min_frames {
             continue;
         }
-        let (speed, turn) = clip_stats(&m);
-        summary.speed_range = (summary.speed_range.0.min(speed), summary.speed_range.1.max(speed));
-        summary.turn_range_deg_per_s = (summary.turn_range_deg_per_s.0.min(turn), summary.turn_range_deg_per_s.1.max(turn));
-        summary.minutes += m.duration() / 60.0;
-        summary.clips += 1;
-        let val = i % 10 == 9;
-        for (k, clip) in [m.clone(), mirror(&m)].into_iter().enumerate() {
-            let c = Canonical::of_frame(&clip, clip.len() - 1).apply(&clip);
-            ds.frames.extend(encode(&c));
-            ds.starts.push(ds.frames.len());
-            ds.validation.push(val);
-            ds.names.push(format!("{}{}", f.file_name().unwrap_or_default().to_string_lossy(), if k == 1 { " (mirrored)" } else { "" }));
-        }
-        if val { summary.validation_clips += 1 } else { summary.train_clips += 1 }
+        ds.add_clip(&mut summary, &f.file_name().unwrap_or_default().to_string_lossy(), &m, i % 10 == 9);
     }
-    let training: Vec<&[f32; FEATURES]> = (0..ds.validation.len()).filter(|&c| !ds.validation[c]).flat_map(|c| &ds.frames[ds.starts[c]..ds.starts[c + 1]]).collect();
-    (ds.mean, ds.std) = mean_and_std(training);
+    ds.measure();
     Ok((ds, summary))
 }
