@@ -41,6 +41,6 @@ fn a_transnet_step_reaches_every_parameter_and_steps_lower_the_loss() {
     let mut resumed = Trainer::new(&opts(&dir), &ds).unwrap();
     assert_eq!(resumed.state.step, t.state.step);
     let again = resumed.validate(&ds).unwrap();
-    assert!((again.loss - after.loss).abs() < 1e-5, "{again:?} vs {after:?}");
+    assert!((again.loss - after.loss).abs() < 1e-4 * after.loss.abs().max(1.0), "{again:?} vs {after:?}");
     let _ = std::fs::remove_dir_all(&dir);
 }

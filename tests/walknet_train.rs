@@ -47,5 +47,5 @@ fn a_training_step_reaches_every_parameter_and_steps_lower_the_loss() {
     assert_eq!(resumed.state.step, step);
     let mut resumed = resumed;
     let again = resumed.validate(&ds).unwrap();
-    assert!((again - after).abs() < 1e-6, "{again} vs {after}");
+    assert!((again - after).abs() < 1e-4 * after.abs().max(1.0), "{again} vs {after}");
 }

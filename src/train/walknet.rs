@@ -291,26 +291,9 @@ impl Trainer {
         Ok(v)
     }
 
-    /// Weights, normalization statistics, Adam moments and state, each written to a temporary
-    /// file and renamed.
+    /// Weights, normalization statistics, Adam moments and state (see
+    /// [`super::common::save_checkpoint`]).
     pub fn checkpoint(&self, dir: &Path) -> Result<()> {
-        std::fs::create_dir_all(dir)?;
-        let stats = std::collections::HashMap::from([
-            ("mean".to_string(), Tensor::from_slice(&self.mean, FEATURES, &self.device)?),
-            ("std".to_string(), Tensor::from_slice(&self.std, FEATURES, &self.device)?),
-        ]);
-        let tmp = dir.join("stats.safetensors.tmp");
-        candle_core::safetensors::save(&stats, &tmp)?;
-        std::fs::rename(&tmp, dir.join("stats.safetensors"))?;
-        let tmp = dir.join("model.safetensors.tmp");
-        self.varmap.save(&tmp)?;
-        std::fs::rename(&tmp, dir.join("model.safetensors"))?;
-        let tmp = dir.join("adam.safetensors.tmp");
-        candle_core::safetensors::save(&self.adam.state(), &tmp)?;
-        std::fs::rename(&tmp, dir.join("adam.safetensors"))?;
-        let tmp = dir.join("state.json.tmp");
-        std::fs::write(&tmp, serde_json::to_string_pretty(&self.state).unwrap_or_default())?;
-        std::fs::rename(&tmp, dir.join("state.json"))?;
-        Ok(())
+        super::common::save_checkpoint(dir, &self.varmap, &self.adam, Some((&self.mean, &self.std)), &self.state)
     }
 }
