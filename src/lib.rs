@@ -1,7 +1,8 @@
 //! choreo: a declarative language for human motion in 3D scenes.
 //!
 //! Data flows one way: `lang` (text → AST → [`plan::Plan`], resolving names against a
-//! [`scene::Scene`] and planning walks with [`nav`]) → engine → motion → export. Each module
+//! [`scene::Scene`], planning walks with [`nav`] and solving anchor poses with [`ik`]) → engine
+//! → motion → export. Each module
 //! owns one step; see `docs/architecture.md`.
 
 // Diagnostics travel in `Err` on cold paths; boxing them would only add noise.
