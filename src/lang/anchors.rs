@@ -96,7 +96,13 @@ fn finish(p: &Pending) -> Result<Anchor, Diagnostic> {
     let mut s = solve_local(&p.key).map_err(|e| Diagnostic::error(codes::IMPOSSIBLE_POSE, format!("the anchor pose of `{action}` could not be solved: {e}")).at(span, "here"))?;
     s.root = p.turn * s.root + p.origin;
     s.rotations[0] = (p.turn * s.rotations[0]).normalize();
-    let fail = |message: String, help: String| Diagnostic::error(codes::IMPOSSIBLE_POSE, message).at(span, "no natural pose of the body meets these keypoints").help(help);
+    let closest: Vec<String> = s.errors.iter().map(|&(j, e)| format!("`{}` {:.0} cm", JOINT_NAMES[j], e * 100.0)).collect();
+    let fail = |message: String, help: String| {
+        Diagnostic::error(codes::IMPOSSIBLE_POSE, message)
+            .at(span, "no natural pose of the body meets these keypoints")
+            .help(help)
+            .note(format!("the closest natural pose misses the keypoints by {}", closest.join(", ")))
+    };
     match &s.verdict {
         Verdict::Met => {}
         Verdict::Missed { joint, error } => {
