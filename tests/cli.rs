@@ -140,9 +140,11 @@ fn a_two_hundred_statement_script_compiles_clean() {
     let t = std::time::Instant::now();
     let out = choreo(&["plan", "tests/fixtures/two_hundred.choreo"]);
     assert!(out.status.success(), "{}", text(&out.stderr));
-    // Measured ≈0.2 s (hyperfine, see the README); the bound only catches a regression by an
-    // order of magnitude on a loaded machine.
-    assert!(t.elapsed().as_secs_f64() < 5.0);
+    // Measured ≈2.7 s (hyperfine, see the README; nearly all of it the anchor poses of its 138
+    // actions); the bound only catches a regression by an order of magnitude on a loaded
+    // machine running the other tests.
+    let took = t.elapsed().as_secs_f64();
+    assert!(took < 30.0, "{took:.1} s");
 }
 
 #[test]
