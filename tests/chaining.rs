@@ -1,7 +1,11 @@
 //! Chaining walks, transitions and holds (paper §3.7) with the shipped WalkNet and a tiny
 //! untrained TransNet: the mechanics, not the quality. Every statement gets its frames in
-//! order, each action holds its anchor pose for its hold time, and `choreo run --transnet`
+//! order, each action holds its anchor pose for its hold time, a second action at the same
+//! place follows the first directly, the script ends standing, and `choreo run --transnet`
 //! writes USD that validates. Without TransNet weights actions are refused (tests/cli.rs).
+//!
+//! The script walks only before its actions: WalkNet cannot be expected to walk on from an
+//! untrained network's transition (that is for the trained weights, `examples/chain_metrics`).
 
 mod usd;
 use choreo::engine::run::{run, EngineParams, Models};
@@ -13,7 +17,7 @@ use choreo::plan::Step;
 use glam::Vec3;
 use std::path::Path;
 
-const SCRIPT: &str = "walk_to shelf\ngrab at 1.0m\nsit on couch for 2s\n";
+const SCRIPT: &str = "walk_to shelf\ngrab at 1.0m\ngrab at 1.5m for 2s\n";
 
 /// A tiny TransNet checkpoint after one training step, as `choreo train transnet --size tiny`
 /// leaves one: untrained, but with the data's normalization, so that it puts out poses near
