@@ -65,3 +65,25 @@ pub fn save_checkpoint(dir: &Path, varmap: &VarMap, adam: &Adam, stats: Option<(
     let text = serde_json::to_string_pretty(state).map_err(|e| candle_core::Error::Msg(e.to_string()))?;
     replace(dir, "state.json", |p| Ok(std::fs::write(p, text)?))
 }
+
+/// Adam over every variable of a model.
+pub fn adam_for(varmap: &VarMap, lr: f64) -> Result<Adam> {
+    let vars: Vec<_> = varmap.data().lock().map_err(|_| candle_core::Error::Msg("the variables' lock is poisoned".into()))?.iter().map(|(k, v)| (k.clone(), v.clone())).collect();
+    Adam::new(vars, lr)
+}
+
+/// The state of the run checkpointed in `dir`, if there is one.
+pub fn saved_state<S: serde::de::DeserializeOwned>(dir: &Path) -> Result<Option<S>> {
+    let path = dir.join("state.json");
+    match std::fs::read_to_string(&path) {
+        Ok(text) => serde_json::from_str(&text).map(Some).map_err(|e| candle_core::Error::Msg(format!("{}: {e}", path.display()))),
+        Err(_) => Ok(None),
+    }
+}
+
+/// Weights and Adam moments of the checkpoint in `dir`, at `step`.
+pub fn load_weights(dir: &Path, varmap: &mut VarMap, adam: &mut Adam, step: u64) -> Result<()> {
+    varmap.load(dir.join("model.safetensors"))?;
+    adam.load_state(&candle_core::safetensors::load(dir.join("adam.safetensors"), &Device::Cpu)?, step);
+    Ok(())
+}

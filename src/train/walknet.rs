@@ -122,19 +122,14 @@ impl Trainer {
         let device = Device::Cpu;
         let mut varmap = VarMap::new();
         let net = WalkNet::new(opts.config, VarBuilder::from_varmap(&varmap, DType::F32, &device))?;
-        let vars: Vec<_> = varmap.data().lock().unwrap().iter().map(|(k, v)| (k.clone(), v.clone())).collect();
-        let mut adam = Adam::new(vars, opts.lr)?;
+        let mut adam = super::common::adam_for(&varmap, opts.lr)?;
         let mut state = State { step: 0, config: opts.config, lr: opts.lr, batch: opts.batch, train_loss: f32::NAN, val_loss: None, best_val_loss: None, goals: "goal-ahead".into(), loss: "weighted".into() };
-        let state_path = opts.dir.join("state.json");
         let mut stats = None;
-        if let Ok(text) = std::fs::read_to_string(&state_path) {
-            let saved: State = serde_json::from_str(&text).map_err(|e| candle_core::Error::Msg(format!("{}: {e}", state_path.display())))?;
+        if let Some(saved) = super::common::saved_state::<State>(&opts.dir)? {
             if saved.config != opts.config {
                 return Err(candle_core::Error::Msg(format!("{} holds a run with another config ({:?}); use another --out", opts.dir.display(), saved.config)));
             }
-            varmap.load(opts.dir.join("model.safetensors"))?;
-            let moments = candle_core::safetensors::load(opts.dir.join("adam.safetensors"), &device)?;
-            adam.load_state(&moments, saved.step);
+            super::common::load_weights(&opts.dir, &mut varmap, &mut adam, saved.step)?;
             stats = Some(candle_core::safetensors::load(opts.dir.join("stats.safetensors"), &device)?);
             state = State { lr: opts.lr, batch: opts.batch, ..saved };
             if state.goals != "goal-ahead" || state.loss != "weighted" {
