@@ -2,8 +2,8 @@
 //! transition frames (paper §4.3, right-toe vertex and toe joint), each anchor's keypoint error
 //! over its hold frames, the pelvis and feet while sitting, the joint-speed jump at every join
 //! between phases, and the real-time factor.
-//! `cargo run --release --example chain_metrics -- TRANSNET_DIR [SCRIPT ...]` (default: the
-//! example scripts in `scripts/`).
+//! `cargo run --release --example chain_metrics -- [TRANSNET_DIR] [SCRIPT ...]` (default: the
+//! shipped TransNet, and the example scripts with actions in `scripts/`).
 use choreo::body::joints::{joint_index, JOINT_NAMES};
 use choreo::body::{mesh::BodyMesh, Skeleton, JOINTS};
 use choreo::engine::run::{run, EngineParams, Models, PhaseKind};
@@ -16,13 +16,18 @@ use glam::Vec3;
 use std::path::Path;
 
 fn main() {
-    let mut args = std::env::args().skip(1);
-    let dir = args.next().expect("a TransNet checkpoint folder");
-    let mut scripts: Vec<String> = args.collect();
+    // As the binary runs the networks (src/main.rs): one thread.
+    if std::env::var_os("RAYON_NUM_THREADS").is_none() {
+        // SAFETY: no other thread has been started yet.
+        unsafe { std::env::set_var("RAYON_NUM_THREADS", "1") };
+    }
+    let mut args: Vec<String> = std::env::args().skip(1).collect();
+    let dir = if args.first().is_some_and(|a| Path::new(a).is_dir()) { Some(args.remove(0)) } else { None };
+    let mut scripts = args;
     if scripts.is_empty() {
         scripts = ["demo", "grab_three_heights", "long_chain"].iter().map(|s| format!("scripts/{s}.choreo")).collect();
     }
-    let models = Models { walk: WalkModel::shipped().unwrap(), trans: Some(TransModel::load(Path::new(&dir)).unwrap()) };
+    let models = Models { walk: WalkModel::shipped().unwrap(), trans: Some(dir.map_or_else(TransModel::shipped, |d| TransModel::load(Path::new(&d))).unwrap()) };
     let skel = Skeleton::get();
     let mesh = BodyMesh::get();
     let toe = choreo::eval::right_toe_vertex(mesh);

@@ -43,7 +43,6 @@ fn main() {
     let out = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/models");
     std::fs::create_dir_all(&out).unwrap();
     std::fs::write(out.join("prior.safetensors"), Prior::checkpoint_to_bytes(dir, &ranges).unwrap()).unwrap();
-    let text = ron::ser::to_string_pretty(&card, ron::ser::PrettyConfig::default()).unwrap();
-    std::fs::write(out.join("prior.ron"), format!("// What assets/models/prior.safetensors is. Written by `cargo run --release --example ship_prior`.\n{text}\n")).unwrap();
+    std::fs::write(out.join("prior.ron"), card.to_text("What assets/models/prior.safetensors is. Written by `cargo run --release --example ship_prior`.")).unwrap();
     println!("shipped {} (step {}) to {}", dir.display(), state.step, out.display());
 }

@@ -2,7 +2,7 @@
 //! network and its normalization statistics) and the card `assets/models/walknet.ron`.
 //! `cargo run --release --example ship_walknet -- CHECKPOINT_DIR [METRICS.ron]`, where the
 //! metrics file is what `walk_metrics --card FILE` wrote.
-use choreo::engine::walk::{ModelCard, WalkModel};
+use choreo::engine::walk::ModelCard;
 use std::collections::BTreeMap;
 use std::path::Path;
 
@@ -31,8 +31,7 @@ fn main() {
     };
     let out = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/models");
     std::fs::create_dir_all(&out).unwrap();
-    std::fs::write(out.join("walknet.safetensors"), WalkModel::checkpoint_to_bytes(dir).unwrap()).unwrap();
-    let text = ron::ser::to_string_pretty(&card, ron::ser::PrettyConfig::default()).unwrap();
-    std::fs::write(out.join("walknet.ron"), format!("// What assets/models/walknet.safetensors is. Written by `cargo run --release --example ship_walknet`.\n{text}\n")).unwrap();
+    std::fs::write(out.join("walknet.safetensors"), choreo::nets::card::checkpoint_with_stats(dir).unwrap()).unwrap();
+    std::fs::write(out.join("walknet.ron"), card.to_text("What assets/models/walknet.safetensors is. Written by `cargo run --release --example ship_walknet`.")).unwrap();
     println!("shipped {} (step {}) to {}", dir.display(), state.step, out.display());
 }

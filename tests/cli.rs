@@ -73,15 +73,6 @@ fn plan_to_a_file_writes_it_whole_and_not_at_all_on_errors() {
 }
 
 #[test]
-fn run_with_the_shipped_walknet_refuses_actions_until_transnet_and_writes_nothing() {
-    let target = temp("demo.usda");
-    let out = choreo(&["run", "scripts/demo.choreo", "-o", target.to_str().unwrap()]);
-    assert_eq!(out.status.code(), Some(1));
-    assert!(text(&out.stderr).contains("needs TransNet"), "{}", text(&out.stderr));
-    assert!(!target.exists());
-}
-
-#[test]
 fn plan_reports_each_anchor_pose_and_how_close_it_comes_to_its_keypoints() {
     let out = choreo(&["plan", "scripts/demo.choreo"]);
     assert!(out.status.success(), "{}", text(&out.stderr));
@@ -100,6 +91,18 @@ fn keypoints_no_natural_pose_meets_stop_run_with_a_diagnostic_and_no_file() {
     assert_eq!(out.status.code(), Some(1));
     let err = text(&out.stderr);
     assert!(err.contains("E0008") && err.contains("cannot be posed") && err.contains("reach_floor.choreo:1:1"), "{err}");
+    assert!(!target.exists());
+}
+
+#[test]
+fn an_action_out_of_reach_stops_run_with_a_diagnostic_and_no_file() {
+    let script = temp("too_high.choreo");
+    std::fs::write(&script, "walk_to wardrobe\ngrab at 2.6m\n").unwrap();
+    let target = temp("too_high.usda");
+    let out = choreo(&["run", script.to_str().unwrap(), "-o", target.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = text(&out.stderr);
+    assert!(err.contains("E0007") && err.contains("too_high.choreo:2:1"), "{err}");
     assert!(!target.exists());
 }
 

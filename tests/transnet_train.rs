@@ -10,14 +10,14 @@ use std::path::Path;
 fn fixture_dataset() -> dataset::Dataset {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/mocap");
     let (mut ds, summary) = dataset::build_all(&dir, TransNetConfig::TINY.frames, |_, _| {}).unwrap();
-    assert_eq!(summary.clips, 3, "the walk, the reach and the grab");
-    // Hold out the HDM05 grab (and its mirror).
+    assert_eq!(summary.clips, 4, "the walk, the reach, the grab and the floor deposit");
+    // Hold out the HDM05 clips (and their mirrors).
     ds.validation = ds.names.iter().map(|n| n.starts_with("HDM")).collect();
     ds
 }
 
 fn opts(dir: &Path) -> Options {
-    Options { config: TransNetConfig::TINY, steps: 0, batch: 8, lr: 2e-3, dir: dir.to_path_buf(), checkpoint_every: 5, seed: 3, curriculum: 60, input_noise: 0.0 }
+    Options { config: TransNetConfig::TINY, steps: 0, batch: 8, lr: 2e-3, dir: dir.to_path_buf(), checkpoint_every: 5, seed: 3, curriculum: 60, input_noise: 0.0, velocity_weight: 1.0 }
 }
 
 #[test]
@@ -28,19 +28,23 @@ fn a_transnet_step_reaches_every_parameter_and_steps_lower_the_loss() {
     let mut t = Trainer::new(&opts(&dir), &ds).unwrap();
     assert!(t.masked_at(0) < t.masked_at(30) && t.masked_at(30) < t.masked_at(60), "the mask grows");
     assert_eq!(t.masked_at(60), TransNetConfig::TINY.infilled().len(), "and ends covering every infilled frame");
-    let before = t.validate(&ds).unwrap();
+    // Measured on the windows it trains on: a tiny network on three clips does not generalize.
+    let mut trained_on = ds.clone();
+    trained_on.validation = ds.validation.iter().map(|v| !v).collect();
+    let before = t.validate(&trained_on).unwrap();
+    assert!((before.loss - before.interpolation_loss).abs() < 0.05 * before.interpolation_loss, "an untrained network answers with the interpolation: {before:?}");
     let (_, touched) = t.step(&ds).unwrap();
     assert_eq!(touched, t.adam.var_count(), "every parameter receives a gradient");
     for _ in 0..150 {
         t.step(&ds).unwrap();
     }
-    let after = t.validate(&ds).unwrap();
-    assert!(after.loss < before.loss * 0.7, "validation loss {:.4} → {:.4}", before.loss, after.loss);
+    let after = t.validate(&trained_on).unwrap();
+    assert!(after.loss < before.loss * 0.7, "loss {:.4} → {:.4}", before.loss, after.loss);
 
     t.checkpoint(&dir).unwrap();
     let mut resumed = Trainer::new(&opts(&dir), &ds).unwrap();
     assert_eq!(resumed.state.step, t.state.step);
-    let again = resumed.validate(&ds).unwrap();
+    let again = resumed.validate(&trained_on).unwrap();
     assert!((again.loss - after.loss).abs() < 1e-4 * after.loss.abs().max(1.0), "{again:?} vs {after:?}");
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -51,21 +51,32 @@ fn tiny_checkpoint() -> std::path::PathBuf {
 }
 
 #[test]
-fn run_refuses_plans_it_cannot_animate_yet_and_writes_nothing() {
+fn models_without_transnet_refuse_actions_before_any_work() {
+    let out = choreo::lang::compile::compile_source("act.choreo", "walk_to shelf\ngrab at 1.4m\n".into(), None, &choreo::lang::compile::Options::default());
+    let plan = out.plan.expect("the script compiles");
+    let models = choreo::engine::run::Models { walk: WalkModel::untrained(WalkNetConfig::TINY).unwrap(), trans: None };
+    match choreo::engine::run::run(&plan, &models, Default::default()) {
+        Err(e @ choreo::engine::run::EngineError::NotBuilt { line: 2, .. }) => assert!(e.to_string().contains("needs TransNet"), "{e}"),
+        Err(e) => panic!("another error: {e}"),
+        Ok(_) => panic!("ran an action without TransNet"),
+    }
+}
+
+#[test]
+fn run_with_weights_that_fail_writes_nothing() {
     let bin = env!("CARGO_BIN_EXE_choreo");
     let ckpt = tiny_checkpoint();
     let dir = ckpt.parent().unwrap().to_path_buf();
     let script = dir.join(format!("act-{}.choreo", std::process::id()));
     std::fs::write(&script, "walk_to shelf\ngrab at 1.4m\n").unwrap();
     let out = dir.join(format!("act-{}.usda", std::process::id()));
-    let r = std::process::Command::new(bin).args(["run", script.to_str().unwrap(), "--walknet", ckpt.to_str().unwrap(), "-o", out.to_str().unwrap()]).output().unwrap();
-    assert_eq!(r.status.code(), Some(1));
-    assert!(String::from_utf8_lossy(&r.stderr).contains("needs TransNet"));
-    assert!(!out.exists());
-    // Weights that are not there.
-    let r = std::process::Command::new(bin).args(["run", script.to_str().unwrap(), "--walknet", "/nonexistent", "-o", out.to_str().unwrap()]).output().unwrap();
-    assert_eq!(r.status.code(), Some(1));
-    assert!(!out.exists());
+    for weights in [["--walknet", "/nonexistent"], ["--transnet", "/nonexistent"]] {
+        let r = std::process::Command::new(bin).args(["run", script.to_str().unwrap(), weights[0], weights[1], "-o", out.to_str().unwrap()]).output().unwrap();
+        assert_eq!(r.status.code(), Some(1));
+        let err = String::from_utf8_lossy(&r.stderr);
+        assert!(err.contains("weights in `/nonexistent`"), "{err}");
+        assert!(!out.exists());
+    }
     // The engine loads what training wrote.
     assert!(WalkModel::load(&ckpt).is_ok());
 }

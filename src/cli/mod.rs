@@ -88,7 +88,7 @@ struct EngineArgs {
     /// Blend of WalkNet's overlapping forecasts, in frames (0: keep each call's first frame).
     #[arg(long, default_value_t = crate::engine::walk::WalkParams::default().blend)]
     blend: f32,
-    /// TransNet weights: a `choreo train transnet` checkpoint folder (needed for actions and waits).
+    /// TransNet weights: a `choreo train transnet` checkpoint folder (default: the shipped assets/models/transnet.safetensors).
     #[arg(long)]
     transnet: Option<PathBuf>,
 }
@@ -276,6 +276,9 @@ enum TrainCommand {
         checkpoint_every: u64,
         #[arg(long, default_value_t = 0.01)]
         input_noise: f32,
+        /// Weight of the loss on the infilled frames' velocities (0: per-frame L2 only).
+        #[arg(long, default_value_t = 1.0)]
+        velocity_weight: f32,
     },
     /// The pose prior on the pose cache (`choreo data poses`).
     Prior {
@@ -400,8 +403,8 @@ pub fn main() -> ExitCode {
         Command::Data { command: DataCommand::Build { dir, output } } => train_cli::build(&dir, &output),
         Command::Data { command: DataCommand::Poses { dir, output } } => train_cli::poses(&dir, &output),
         Command::Data { command: DataCommand::Transitions { dir, output } } => train_cli::transitions(&dir, &output),
-        Command::Train { net: TrainCommand::Transnet { data, size, steps, batch, lr, curriculum, out, checkpoint_every, input_noise } } => {
-            train_cli::transnet(&data, &size, (steps, batch, lr, curriculum, input_noise), &out, checkpoint_every)
+        Command::Train { net: TrainCommand::Transnet { data, size, steps, batch, lr, curriculum, out, checkpoint_every, input_noise, velocity_weight } } => {
+            train_cli::transnet(&data, &size, (steps, batch, lr, curriculum, input_noise, velocity_weight), &out, checkpoint_every)
         }
         Command::Train { net: TrainCommand::Prior { data, size, steps, batch, lr, out, checkpoint_every, kl } } => train_cli::prior(&data, &size, (steps, batch, lr, kl), &out, checkpoint_every),
         Command::Train { net: TrainCommand::Walknet { data, size, steps, batch, lr, out, checkpoint_every, input_noise, residual, extrapolate_root } } => {

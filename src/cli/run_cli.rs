@@ -12,7 +12,7 @@ use crate::scene::Scene;
 use std::path::Path;
 use std::process::ExitCode;
 
-/// A checkpoint folder's WalkNet, or the shipped one; a TransNet checkpoint if given.
+/// Checkpoint folders' WalkNet and TransNet where given, else the shipped ones.
 pub fn load_model(weights: Option<&Path>, transnet: Option<&Path>) -> Result<Models, String> {
     let walk = match weights {
         Some(dir) => WalkModel::load(dir).map_err(|e| format!("WalkNet weights in `{}`: {e}", dir.display()))?,
@@ -20,7 +20,7 @@ pub fn load_model(weights: Option<&Path>, transnet: Option<&Path>) -> Result<Mod
     };
     let trans = match transnet {
         Some(dir) => Some(TransModel::load(dir).map_err(|e| format!("TransNet weights in `{}`: {e}", dir.display()))?),
-        None => None,
+        None => Some(TransModel::shipped().map_err(|e| format!("the shipped TransNet: {e}"))?),
     };
     Ok(Models { walk, trans })
 }

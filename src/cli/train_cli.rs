@@ -221,7 +221,7 @@ impl Training for TransNetRun<'_> {
     }
 }
 
-pub fn transnet(data: &Path, size: &str, (steps, batch, lr, curriculum, input_noise): (u64, usize, f64, u64, f32), out: &Path, checkpoint_every: u64) -> ExitCode {
+pub fn transnet(data: &Path, size: &str, (steps, batch, lr, curriculum, input_noise, velocity_weight): (u64, usize, f64, u64, f32, f32), out: &Path, checkpoint_every: u64) -> ExitCode {
     use crate::nets::transnet::TransNetConfig;
     use crate::train::transnet::{Options, Trainer};
     let config = match size {
@@ -234,7 +234,7 @@ pub fn transnet(data: &Path, size: &str, (steps, batch, lr, curriculum, input_no
         Ok(d) => d,
         Err(e) => return fail(e),
     };
-    let opts = Options { config, steps, batch, lr, dir: out.to_path_buf(), checkpoint_every, seed: 13, curriculum, input_noise };
+    let opts = Options { config, steps, batch, lr, dir: out.to_path_buf(), checkpoint_every, seed: 13, curriculum, input_noise, velocity_weight };
     match Trainer::new(&opts, &ds) {
         Ok(t) => drive(&mut TransNetRun(t, &ds), steps, checkpoint_every, out),
         Err(e) => fail(e),

@@ -12,6 +12,7 @@ use crate::motion::mirror::mirror;
 use crate::motion::Motion;
 use std::path::Path;
 
+#[derive(Clone)]
 pub struct Dataset {
     /// All frames, clip after clip.
     pub frames: Vec<[f32; FEATURES]>,

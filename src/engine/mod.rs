@@ -1,11 +1,13 @@
 //! The motion engine: executes a plan. Walking along a path's goals with WalkNet (`walk`), one
 //! frame per network call in the goal-centric canonical frame (paper §3.5); transitions into
 //! and out of anchor poses with TransNet (`transition`, §3.6); the chaining of walks,
-//! transitions and holds (`run`, §3.7); and the passes over the generated frames (`smooth`,
+//! transitions and holds (`run`, §3.7); the joins of infilled frames to the frames on either
+//! side (`continuity`); and the passes over the generated frames (`smooth`,
 //! `contact`).
 
 pub mod run;
 pub mod walk;
 pub mod contact;
+pub mod continuity;
 pub mod smooth;
 pub mod transition;

@@ -2,8 +2,8 @@
 //! seed walk placed at the start; each action is a TransNet transition from the last frames
 //! into its anchor pose, the hold, and a transition out — into a walking pose from the data
 //! placed `WALK_OUT` along the next path, straight into the next anchor when the next action
-//! follows at the same place, or into a standing pose before a wait and at the end. Without
-//! TransNet weights a plan with actions or waits is refused before any work, not faked.
+//! follows at the same place, or into a standing pose before a wait and at the end. Models
+//! without TransNet refuse a plan with actions or waits before any work, not fake it.
 
 use super::contact::{lock_feet, FootLock};
 use super::transition::TransModel;
@@ -17,7 +17,7 @@ const SEED: &[u8] = include_bytes!("../../assets/motion/seed_walk.npz");
 
 #[derive(Debug, thiserror::Error)]
 pub enum EngineError {
-    #[error("line {line}: {what} needs TransNet (transitions into and out of poses), whose weights do not ship yet; pass a checkpoint with `--transnet DIR` (`choreo train transnet`), or run plans of `walk_to` statements")]
+    #[error("line {line}: {what} needs TransNet (transitions into and out of poses), and these models have none")]
     NotBuilt { line: usize, what: String },
     #[error("line {line}: `{action}` has no anchor pose in the plan (compiled without anchors?)")]
     NoAnchor { line: usize, action: String },

@@ -12,6 +12,18 @@ use candle_nn::{VarBuilder, VarMap};
 use glam::{Quat, Vec3};
 use std::path::Path;
 
+const SHIPPED_WEIGHTS: &[u8] = include_bytes!("../../assets/models/transnet.safetensors");
+const SHIPPED_CARD: &str = include_str!("../../assets/models/transnet.ron");
+
+/// What the shipped weights are: `assets/models/transnet.ron`.
+pub type TransCard = crate::nets::card::Card<TransNetConfig>;
+
+impl TransCard {
+    pub fn shipped() -> Result<TransCard> {
+        TransCard::parse("assets/models/transnet.ron", SHIPPED_CARD)
+    }
+}
+
 pub struct TransModel {
     pub net: TransNet,
     mean: Vec<f32>,
@@ -31,6 +43,21 @@ impl TransModel {
         Ok(TransModel { net, mean: stats["mean"].to_vec1()?, std: stats["std"].to_vec1()?, device })
     }
 
+    /// The weights that ship in the binary (`assets/models/transnet.safetensors`, described by
+    /// `transnet.ron`; trained on Bandai, HDM05 and CMU data, CC BY-NC 4.0).
+    pub fn shipped() -> Result<TransModel> {
+        Self::from_bytes(TransCard::shipped()?.config, SHIPPED_WEIGHTS)
+    }
+
+    /// The shipped format: the network's tensors plus `stats.mean` and `stats.std`.
+    pub fn from_bytes(config: TransNetConfig, bytes: &[u8]) -> Result<TransModel> {
+        let device = Device::Cpu;
+        let mut tensors = candle_core::safetensors::load_buffer(bytes, &device)?;
+        let (mean, std) = crate::nets::card::take_stats(&mut tensors)?;
+        let net = TransNet::new(config, VarBuilder::from_tensors(tensors, DType::F32, &device))?;
+        Ok(TransModel { net, mean, std, device })
+    }
+
     /// Random weights (tests, benchmarks).
     pub fn untrained(config: TransNetConfig) -> Result<TransModel> {
         let device = Device::Cpu;
@@ -40,8 +67,16 @@ impl TransModel {
     }
 
     /// The frames from the end of `m` (at least the seed's length) into the target pose: the
-    /// infilled frames, then the target itself.
+    /// infilled frames joined to both ends (`continuity`), then the target itself.
     pub fn transition(&self, m: &Motion, target_root: Vec3, target: &[Quat; crate::body::JOINTS]) -> Result<Motion> {
+        let mut out = self.infill(m, target_root, target)?;
+        super::continuity::join(m, &mut out, (target_root, target));
+        out.push(target_root, *target);
+        Ok(out)
+    }
+
+    /// The network's infilled frames alone, as it puts them out.
+    pub fn infill(&self, m: &Motion, target_root: Vec3, target: &[Quat; crate::body::JOINTS]) -> Result<Motion> {
         let c = self.net.config;
         if m.len() < c.seed {
             return Err(candle_core::Error::Msg(format!("a transition needs {} frames before it, got {}", c.seed, m.len())));
@@ -75,7 +110,6 @@ impl TransModel {
             let (r, q) = decode_frame(&f);
             out.push(r, q);
         }
-        out.push(target_root, *target);
         Ok(out)
     }
 }

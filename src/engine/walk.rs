@@ -42,21 +42,11 @@ const SHIPPED_WEIGHTS: &[u8] = include_bytes!("../../assets/models/walknet.safet
 const SHIPPED_CARD: &str = include_str!("../../assets/models/walknet.ron");
 
 /// What the shipped weights are: `assets/models/walknet.ron`.
-#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
-pub struct ModelCard {
-    pub name: String,
-    pub config: WalkNetConfig,
-    /// Training: steps, batch, learning rate, goals, input noise, the final losses.
-    pub training: std::collections::BTreeMap<String, String>,
-    pub data: String,
-    pub licence: String,
-    /// The issue's metrics, as measured by `cargo run --release --example walk_metrics`.
-    pub metrics: std::collections::BTreeMap<String, String>,
-}
+pub type ModelCard = crate::nets::card::Card<WalkNetConfig>;
 
 impl ModelCard {
     pub fn shipped() -> Result<ModelCard> {
-        ron::from_str(SHIPPED_CARD).map_err(|e| candle_core::Error::Msg(format!("assets/models/walknet.ron: {e}")))
+        ModelCard::parse("assets/models/walknet.ron", SHIPPED_CARD)
     }
 }
 
@@ -90,25 +80,9 @@ impl WalkModel {
     pub fn from_bytes(config: WalkNetConfig, bytes: &[u8]) -> Result<WalkModel> {
         let device = Device::Cpu;
         let mut tensors = candle_core::safetensors::load_buffer(bytes, &device)?;
-        let mean = tensors.remove("stats.mean").ok_or_else(|| candle_core::Error::Msg("no stats.mean in the weights".into()))?.to_vec1()?;
-        let std = tensors.remove("stats.std").ok_or_else(|| candle_core::Error::Msg("no stats.std in the weights".into()))?.to_vec1()?;
+        let (mean, std) = crate::nets::card::take_stats(&mut tensors)?;
         let net = WalkNet::new(config, VarBuilder::from_tensors(tensors, DType::F32, &device))?;
         Ok(WalkModel { net, mean, std, device })
-    }
-
-    /// A checkpoint folder in the shipped format: the network and its statistics in one
-    /// safetensors file (`ModelCard::ship` writes it).
-    pub fn checkpoint_to_bytes(dir: &Path) -> Result<Vec<u8>> {
-        let device = Device::Cpu;
-        let mut tensors = candle_core::safetensors::load(dir.join("model.safetensors"), &device)?;
-        let stats = candle_core::safetensors::load(dir.join("stats.safetensors"), &device)?;
-        tensors.insert("stats.mean".into(), stats["mean"].clone());
-        tensors.insert("stats.std".into(), stats["std"].clone());
-        let tmp = std::env::temp_dir().join(format!("choreo-ship-{}.safetensors", std::process::id()));
-        candle_core::safetensors::save(&tensors, &tmp)?;
-        let bytes = std::fs::read(&tmp)?;
-        let _ = std::fs::remove_file(&tmp);
-        Ok(bytes)
     }
 
     /// A model with fresh weights and unit statistics (tests).

@@ -11,21 +11,13 @@ use std::path::Path;
 const SHIPPED_WEIGHTS: &[u8] = include_bytes!("../../assets/models/prior.safetensors");
 const SHIPPED_CARD: &str = include_str!("../../assets/models/prior.ron");
 
-/// What the shipped weights are: `assets/models/prior.ron`.
-#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
-pub struct PriorCard {
-    pub name: String,
-    pub config: PriorConfig,
-    pub training: std::collections::BTreeMap<String, String>,
-    pub data: String,
-    pub licence: String,
-    /// Measured by `cargo run --release --example prior_metrics` and `ik_metrics`.
-    pub metrics: std::collections::BTreeMap<String, String>,
-}
+/// What the shipped weights are: `assets/models/prior.ron` (metrics measured by `cargo run
+/// --release --example prior_metrics` and `ik_metrics`).
+pub type PriorCard = crate::nets::card::Card<PriorConfig>;
 
 impl PriorCard {
     pub fn shipped() -> Result<PriorCard> {
-        ron::from_str(SHIPPED_CARD).map_err(|e| candle_core::Error::Msg(format!("assets/models/prior.ron: {e}")))
+        PriorCard::parse("assets/models/prior.ron", SHIPPED_CARD)
     }
 }
 
@@ -71,10 +63,6 @@ impl Prior {
         let r = ranges.to_vec();
         let n = r.len();
         tensors.insert("ranges".into(), Tensor::from_vec(r, n, &device)?);
-        let tmp = std::env::temp_dir().join(format!("choreo-ship-prior-{}.safetensors", std::process::id()));
-        candle_core::safetensors::save(&tensors, &tmp)?;
-        let bytes = std::fs::read(&tmp)?;
-        let _ = std::fs::remove_file(&tmp);
-        Ok(bytes)
+        crate::nets::card::to_bytes(&tensors)
     }
 }

@@ -1,8 +1,9 @@
-//! The networks, in candle: WalkNet (`walknet`) and the pose prior (`prior`), with the pieces
-//! they share (`layers`, differentiable `rotation`s and forward kinematics `fk`) and a
-//! resumable Adam (`adam`).
+//! The networks, in candle: WalkNet (`walknet`), TransNet (`transnet`) and the pose prior
+//! (`prior`), with the pieces they share (`layers`, differentiable `rotation`s and forward
+//! kinematics `fk`), a resumable Adam (`adam`) and the form they ship in (`card`).
 
 pub mod adam;
+pub mod card;
 pub mod fk;
 pub mod layers;
 pub mod prior;

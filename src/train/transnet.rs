@@ -9,6 +9,12 @@
 //! grows. Validation always masks all of them, and is compared with linear interpolation
 //! between the last seed frame and the anchor on the same frames.
 //!
+//! **Smoothness.** Each frame's L2 alone leaves the frames' errors independent, which shows
+//! as jitter: at step 3,250 of the first run the infilled pelvis jumped 1–30 cm from frame to
+//! frame. A second term, weighted `velocity_weight`, is the same weighted L2 on the frame-to-
+//! frame differences of the masked frames' errors (the given frames around them counting as
+//! exact), so that the motion's velocity is learned as well as its poses.
+//!
 //! **Sitting is scarce** (six CMU clips, ≈27 s of 94 min), so windows are drawn with the sit
 //! clips weighted 20×, every other clip that is not walking 3×, walking 1×.
 
@@ -39,6 +45,8 @@ pub struct Options {
     /// Steps until the mask covers every infilled frame.
     pub curriculum: u64,
     pub input_noise: f32,
+    /// Weight of the velocity term (module doc); 0: per-frame L2 only.
+    pub velocity_weight: f32,
 }
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -48,6 +56,11 @@ pub struct State {
     pub lr: f64,
     pub batch: usize,
     pub curriculum: u64,
+    /// Runs from before the velocity term have none.
+    #[serde(default)]
+    pub velocity_weight: f32,
+    /// The per-frame L2 on the masked frames (without the velocity term, so that it stays
+    /// comparable across runs).
     pub train_loss: f32,
     pub validation: Option<Validation>,
 }
@@ -91,7 +104,7 @@ impl Trainer {
         let mut varmap = VarMap::new();
         let net = TransNet::new(opts.config, VarBuilder::from_varmap(&varmap, DType::F32, &device))?;
         let mut adam = super::common::adam_for(&varmap, opts.lr)?;
-        let mut state = State { step: 0, config: opts.config, lr: opts.lr, batch: opts.batch, curriculum: opts.curriculum, train_loss: f32::NAN, validation: None };
+        let mut state = State { step: 0, config: opts.config, lr: opts.lr, batch: opts.batch, curriculum: opts.curriculum, velocity_weight: opts.velocity_weight, train_loss: f32::NAN, validation: None };
         let mut stats = None;
         if let Some(saved) = super::common::saved_state::<State>(&opts.dir)? {
             if saved.config != opts.config {
@@ -99,7 +112,7 @@ impl Trainer {
             }
             super::common::load_weights(&opts.dir, &mut varmap, &mut adam, saved.step)?;
             stats = Some(candle_core::safetensors::load(opts.dir.join("stats.safetensors"), &device)?);
-            state = State { lr: opts.lr, batch: opts.batch, curriculum: opts.curriculum, ..saved };
+            state = State { lr: opts.lr, batch: opts.batch, curriculum: opts.curriculum, velocity_weight: opts.velocity_weight, ..saved };
         }
         adam.lr = opts.lr;
         let m = opts.config.frames;
@@ -194,6 +207,17 @@ impl Trainer {
         per.sum_all()? / count
     }
 
+    /// Weighted L2 on the frame-to-frame differences of the masked frames' errors.
+    fn velocity_loss(&self, prediction: &Tensor, target: &Tensor, mask: &Tensor) -> Result<Tensor> {
+        let m = self.state.config.frames;
+        let error = (prediction - target)?.broadcast_mul(mask)?;
+        let step = (error.narrow(1, 1, m - 1)? - error.narrow(1, 0, m - 1)?)?;
+        let per = step.sqr()?.broadcast_mul(&self.weights)?;
+        // Each masked run of n frames has n + 1 differences.
+        let count = ((mask.sum_all()?.to_scalar::<f32>()? + 1.0) as f64 * prediction.dim(0)? as f64 * FEATURES as f64).max(1.0);
+        per.sum_all()? / count
+    }
+
     pub fn step(&mut self, ds: &Dataset) -> Result<(f32, usize)> {
         let (m, b) = (self.state.config.frames, self.state.batch);
         let mut data = Vec::with_capacity(b * m * FEATURES);
@@ -209,10 +233,12 @@ impl Trainer {
             input = (input + Tensor::from_vec(noise, (b, m, FEATURES), &self.device)?)?;
         }
         let mask = self.mask(self.masked_at(self.state.step))?;
-        let loss = self.masked_loss(&self.net.forward(&input, &mask.repeat((b, 1, 1))?)?, &target, &mask)?;
+        let prediction = self.net.forward(&input, &mask.repeat((b, 1, 1))?)?;
+        let poses = self.masked_loss(&prediction, &target, &mask)?;
+        let loss = if self.state.velocity_weight > 0.0 { (&poses + (self.velocity_loss(&prediction, &target, &mask)? * self.state.velocity_weight as f64)?)? } else { poses.clone() };
         let touched = self.adam.backward_step(&loss)?;
         self.state.step = self.adam.step;
-        let l = loss.to_scalar::<f32>()?;
+        let l = poses.to_scalar::<f32>()?;
         self.state.train_loss = l;
         Ok((l, touched))
     }

@@ -1,0 +1,120 @@
+//! Joining infilled frames to the frames on either side of them.
+//!
+//! TransNet predicts the infilled frames from the seed and the target, but its first frame
+//! does not start exactly where the seed's motion carries on, nor does its last frame lead
+//! exactly into the target: a few centimetres and degrees of error at each end, which show
+//! as a jump at the join (and, smoothed, as a wobble at the start of a hold). This pass
+//! measures both errors against a constant-velocity extrapolation — of the seed forwards
+//! to the first infilled frame, of the infilled frames forwards to the target — and fades
+//! each correction out across the infilled frames with a raised cosine, so that the
+//! network's motion is kept in the middle and both joins are continuous in position and
+//! velocity.
+
+use crate::body::JOINTS;
+use crate::motion::Motion;
+use glam::{Quat, Vec3};
+
+/// A pose one frame on from `b` at the mean velocity of the `k` frames from `a` to `b`.
+fn extrapolate(a: (Vec3, &[Quat; JOINTS]), b: (Vec3, &[Quat; JOINTS]), k: usize) -> (Vec3, [Quat; JOINTS]) {
+    let k = k.max(1) as f32;
+    let root = b.0 + (b.0 - a.0) / k;
+    let rot = std::array::from_fn(|j| {
+        let mut step = (a.1[j].inverse() * b.1[j]).normalize();
+        if step.w < 0.0 {
+            step = -step;
+        }
+        (b.1[j] * Quat::IDENTITY.slerp(step, 1.0 / k)).normalize()
+    });
+    (root, rot)
+}
+
+/// The correction that turns `from` into `to`: a root offset and, per joint, the local
+/// rotation that multiplies `from`'s on the right.
+fn difference(from: (Vec3, &[Quat; JOINTS]), to: (Vec3, &[Quat; JOINTS])) -> (Vec3, [Quat; JOINTS]) {
+    let rot = std::array::from_fn(|j| {
+        let q = (from.1[j].inverse() * to.1[j]).normalize();
+        // The short way round.
+        if q.w < 0.0 { -q } else { q }
+    });
+    (to.0 - from.0, rot)
+}
+
+fn apply(frame: (&mut Vec3, &mut [Quat; JOINTS]), by: &(Vec3, [Quat; JOINTS]), weight: f32) {
+    *frame.0 += by.0 * weight;
+    for j in 0..JOINTS {
+        frame.1[j] = (frame.1[j] * Quat::IDENTITY.slerp(by.1[j], weight)).normalize();
+    }
+}
+
+/// Frames over which the infilled frames' velocity into the target is measured.
+const VELOCITY_FRAMES: usize = 5;
+
+/// Joins `infilled` (the frames between `before`'s last frame and `target`) to both: the last
+/// two frames of `before` fix where the first infilled frame should be, and the last few
+/// infilled frames where the target should be; both errors are faded out across the frames.
+/// Fewer than two infilled frames, or fewer than two frames before, leave them unchanged.
+pub fn join(before: &Motion, infilled: &mut Motion, target: (Vec3, &[Quat; JOINTS])) {
+    let (n, b) = (infilled.len(), before.len());
+    if n < 2 || b < 2 {
+        return;
+    }
+    // The frames before are real motion (mocap, a hold, walking already smoothed): their last
+    // step is their velocity. The network's frames carry frame-to-frame noise, so theirs is
+    // measured over several frames.
+    let expected_first = extrapolate((before.root[b - 2], &before.rotations[b - 2]), (before.root[b - 1], &before.rotations[b - 1]), 1);
+    let start = difference((infilled.root[0], &infilled.rotations[0]), (expected_first.0, &expected_first.1));
+    let k = VELOCITY_FRAMES.min(n - 1);
+    let expected_target = extrapolate((infilled.root[n - 1 - k], &infilled.rotations[n - 1 - k]), (infilled.root[n - 1], &infilled.rotations[n - 1]), k);
+    let end = difference((expected_target.0, &expected_target.1), target);
+    for i in 0..n {
+        // 1 at the first infilled frame, 0 at the last; the end's weight mirrors it.
+        let t = i as f32 / (n - 1) as f32;
+        let w_start = 0.5 * (1.0 + (std::f32::consts::PI * t).cos());
+        let (root, rot) = (&mut infilled.root[i], &mut infilled.rotations[i]);
+        apply((root, rot), &start, w_start);
+        apply((root, rot), &end, 1.0 - w_start);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn still(root: Vec3, angle: f32) -> (Vec3, [Quat; JOINTS]) {
+        (root, [Quat::from_rotation_y(angle); JOINTS])
+    }
+
+    fn motion(frames: &[(Vec3, [Quat; JOINTS])]) -> Motion {
+        let mut m = Motion::new(30.0);
+        for (r, q) in frames {
+            m.push(*r, *q);
+        }
+        m
+    }
+
+    #[test]
+    fn a_gap_at_either_end_is_closed_at_constant_velocity() {
+        // Before: moving +0.1 m/frame along X, ending at x = 0. The infilled frames jump 0.5 m
+        // ahead and stop 0.3 m short of a target at x = 2.
+        let before = motion(&[still(Vec3::new(-0.1, 1.0, 0.0), 0.0), still(Vec3::new(0.0, 1.0, 0.0), 0.0)]);
+        let mut infilled = motion(&(0..10).map(|i| still(Vec3::new(0.6 + 0.1 * i as f32, 1.0, 0.0), 0.0)).collect::<Vec<_>>());
+        let target = still(Vec3::new(2.0, 1.0, 0.0), 0.0);
+        join(&before, &mut infilled, (target.0, &target.1));
+        assert!((infilled.root[0].x - 0.1).abs() < 1e-5, "first frame carries on from the seed: {}", infilled.root[0].x);
+        let last = infilled.root[9].x;
+        assert!((2.0 - last - (last - infilled.root[8].x)).abs() < 0.05, "the last step leads into the target: {last}");
+        // In between, it only moves forwards.
+        assert!(infilled.root.windows(2).all(|w| w[1].x > w[0].x));
+    }
+
+    #[test]
+    fn rotations_are_corrected_the_short_way() {
+        let before = motion(&[still(Vec3::ZERO, 0.0), still(Vec3::ZERO, 0.0)]);
+        let mut infilled = motion(&(0..5).map(|_| still(Vec3::ZERO, 0.3)).collect::<Vec<_>>());
+        let target = still(Vec3::ZERO, 0.3);
+        join(&before, &mut infilled, (target.0, &target.1));
+        let first = infilled.rotations[0][4];
+        assert!(first.angle_between(Quat::IDENTITY) < 1e-4, "first frame continues the still seed");
+        assert!(infilled.rotations[4][4].angle_between(Quat::from_rotation_y(0.3)) < 0.05);
+    }
+}

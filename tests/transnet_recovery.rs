@@ -1,0 +1,50 @@
+//! The shipped TransNet recovers masked frames of a clip it never trained on (the HDM05
+//! `depositFloorR` fixture of actor bk, in the transitions cache's validation split) better than
+//! linear interpolation of the same frames: every window of the clip, all 59 frames between
+//! the 30-frame seed and the anchor masked, judged by the joints' world positions.
+
+use choreo::body::{Skeleton, JOINTS};
+use choreo::engine::transition::TransModel;
+use choreo::motion::Motion;
+use std::path::Path;
+
+fn mean_joint_error(a: &Motion, b: &Motion) -> f32 {
+    let s = Skeleton::get();
+    let (pa, pb) = (a.positions(s), b.positions(s));
+    let total: f32 = pa.iter().zip(&pb).map(|(x, y)| (0..JOINTS).map(|j| x[j].distance(y[j])).sum::<f32>()).sum();
+    total / (pa.len() * JOINTS) as f32
+}
+
+#[test]
+fn masked_frames_of_a_held_out_clip_come_back_closer_than_linear_interpolation() {
+    let clip = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/mocap/hdm05/HDM_bk_depositFloorR_010_120.amc.gz");
+    let m = choreo::data::load_motion(&clip, false).unwrap().motion;
+    let model = TransModel::shipped().unwrap();
+    let c = model.net.config;
+    let infilled = c.infilled().len();
+    assert!(m.len() >= c.frames, "the clip has {} frames", m.len());
+    let (mut net, mut linear, mut windows) = (0.0, 0.0, 0);
+    for start in (0..=m.len() - c.frames).step_by(15) {
+        let seed = Motion { fps: m.fps, root: m.root[start..start + c.seed].to_vec(), rotations: m.rotations[start..start + c.seed].to_vec() };
+        let anchor = start + c.frames - 1;
+        let truth = Motion { fps: m.fps, root: m.root[start + c.seed..anchor].to_vec(), rotations: m.rotations[start + c.seed..anchor].to_vec() };
+        let mut out = model.transition(&seed, m.root[anchor], &m.rotations[anchor]).unwrap();
+        assert_eq!(out.len(), infilled + 1, "the infilled frames, then the anchor");
+        out.root.pop();
+        out.rotations.pop();
+        // Linear interpolation: the root in a line, each rotation by slerp, from the last seed
+        // frame to the anchor.
+        let (r0, q0) = (m.root[start + c.seed - 1], m.rotations[start + c.seed - 1]);
+        let mut lerp = Motion::new(m.fps);
+        for i in 1..=infilled {
+            let t = i as f32 / (infilled + 1) as f32;
+            lerp.push(r0.lerp(m.root[anchor], t), std::array::from_fn(|j| q0[j].slerp(m.rotations[anchor][j], t)));
+        }
+        net += mean_joint_error(&out, &truth);
+        linear += mean_joint_error(&lerp, &truth);
+        windows += 1;
+    }
+    let (net, linear) = (net / windows as f32, linear / windows as f32);
+    println!("{windows} windows: TransNet {:.2} cm, linear interpolation {:.2} cm per joint", net * 100.0, linear * 100.0);
+    assert!(net < 0.8 * linear, "TransNet {net} m against interpolation's {linear} m per joint");
+}
