@@ -2,7 +2,7 @@
 
 use super::write_atomically;
 use crate::body::mesh::BodyMesh;
-use crate::engine::run::run as run_plan;
+use crate::engine::run::run_reporting;
 use crate::engine::run::{EngineParams, Models};
 use crate::engine::transition::TransModel;
 use crate::engine::walk::WalkModel;
@@ -38,7 +38,18 @@ pub fn run(plan: &Plan, (weights, transnet): (Option<&Path>, Option<&Path>), out
         }
     };
     let t = std::time::Instant::now();
-    let motion = match run_plan(plan, &model, params) {
+    let bar = indicatif::ProgressBar::new(plan.steps.len() as u64);
+    bar.set_style(indicatif::ProgressStyle::with_template("{elapsed:>4} [{bar:30}] {pos}/{len} {msg}").expect("a valid template").progress_chars("=> "));
+    let result = run_reporting(plan, &model, params, |i, n| {
+        bar.set_position(i as u64);
+        bar.set_message(match plan.steps.get(i) {
+            Some(step) => format!("line {}: {}", step.line(), step.describe()),
+            None if i == n => "smoothing, foot contacts".to_string(),
+            None => String::new(),
+        });
+    });
+    bar.finish_and_clear();
+    let motion = match result {
         Ok(p) => p.motion,
         Err(e) => {
             eprintln!("error: {e}; nothing was written to `{}`", output.display());

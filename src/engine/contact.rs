@@ -31,13 +31,20 @@ const LEGS: [[usize; 4]; 2] = [[1, 4, 7, 10], [2, 5, 8, 11]];
 
 /// The motion with its feet pinned where they touch the floor at `floor`.
 pub fn lock_feet(m: &Motion, floor: f32, params: FootLock) -> Motion {
+    lock_feet_holding(m, floor, params, &[])
+}
+
+/// `lock_feet`, where the frames marked in `held` (an action's hold: its anchor pose, which
+/// put the feet where the plan wants them) are right as they are: a contact that takes in
+/// any of them pins the foot where those frames have it, not at the contact's mean.
+pub fn lock_feet_holding(m: &Motion, floor: f32, params: FootLock, held: &[bool]) -> Motion {
     let skel = Skeleton::get();
     let mesh = BodyMesh::get();
     let mut out = m.clone();
     for leg in LEGS {
         let toe = mesh.toe_tip(leg[3]);
         let track: Vec<Vec3> = (0..m.len()).map(|f| mesh.skin_vertex(skel, &out.pose(skel, f), toe)).collect();
-        let offsets = corrections(&track, floor, params);
+        let offsets = corrections(&track, floor, params, held);
         for (f, o) in offsets.iter().enumerate() {
             if o.length_squared() > 1e-10 {
                 move_foot(skel, &mut out.rotations[f], out.root[f], leg, *o);
@@ -49,7 +56,7 @@ pub fn lock_feet(m: &Motion, floor: f32, params: FootLock) -> Motion {
 
 /// Per frame, how far the foot should move: to the contact's pinned point inside a contact,
 /// fading to nothing outside.
-fn corrections(track: &[Vec3], floor: f32, params: FootLock) -> Vec<Vec3> {
+fn corrections(track: &[Vec3], floor: f32, params: FootLock, held: &[bool]) -> Vec<Vec3> {
     let n = track.len();
     let planted: Vec<bool> = track.iter().map(|p| p.y - floor < params.height).collect();
     let mut offsets = vec![Vec3::ZERO; n];
@@ -67,7 +74,12 @@ fn corrections(track: &[Vec3], floor: f32, params: FootLock) -> Vec<Vec3> {
         runs.push(start..f);
     }
     for run in &runs {
-        let pin = run.clone().map(|i| track[i].with_y(0.0)).sum::<Vec3>() / run.len() as f32;
+        let kept: Vec<usize> = run.clone().filter(|&i| held.get(i).copied().unwrap_or(false)).collect();
+        let pin = if kept.is_empty() {
+            run.clone().map(|i| track[i].with_y(0.0)).sum::<Vec3>() / run.len() as f32
+        } else {
+            kept.iter().map(|&i| track[i].with_y(0.0)).sum::<Vec3>() / kept.len() as f32
+        };
         for i in run.clone() {
             let lift = (floor - track[i].y).max(0.0);
             offsets[i] = (pin - track[i].with_y(0.0)) + Vec3::Y * lift;
@@ -167,6 +179,21 @@ mod tests {
             assert_eq!(locked.root[f], m.root[f]);
             let (a, b) = (m.pose(skel, f).rotations[8], locked.pose(skel, f).rotations[8]);
             assert!(a.dot(b).abs() > 1.0 - 1e-5);
+        }
+    }
+
+    #[test]
+    fn a_contact_that_takes_in_held_frames_pins_the_foot_where_they_have_it() {
+        let m = standing();
+        let skel = Skeleton::get();
+        let mesh = BodyMesh::get();
+        let toe = mesh.toe_tip(11);
+        let held: Vec<bool> = (0..m.len()).map(|f| f >= 15).collect();
+        let want = mesh.skin_vertex(skel, &m.pose(skel, 17), toe).with_y(0.0);
+        let locked = lock_feet_holding(&m, 0.0, FootLock::default(), &held);
+        for f in 0..m.len() {
+            let p = mesh.skin_vertex(skel, &locked.pose(skel, f), toe).with_y(0.0);
+            assert!(p.distance(want) < 0.011, "frame {f}: {p} vs the held frames' {want}");
         }
     }
 

@@ -5,7 +5,7 @@
 //! follows at the same place, or into a standing pose before a wait and at the end. Models
 //! without TransNet refuse a plan with actions or waits before any work, not fake it.
 
-use super::contact::{lock_feet, FootLock};
+use super::contact::{lock_feet_holding, FootLock};
 use super::transition::TransModel;
 use super::walk::{follow, place_seed, WalkModel, WalkParams};
 use crate::motion::Motion;
@@ -126,6 +126,12 @@ fn append(all: &mut Motion, m: Motion) {
 }
 
 pub fn run(plan: &Plan, models: &Models, params: EngineParams) -> Result<Performance, EngineError> {
+    run_reporting(plan, models, params, |_, _| {})
+}
+
+/// `run`, calling `progress(i, steps)` as it starts the plan's step `i` (and with `i = steps`
+/// when only the passes over the frames are left).
+pub fn run_reporting(plan: &Plan, models: &Models, params: EngineParams, mut progress: impl FnMut(usize, usize)) -> Result<Performance, EngineError> {
     // Refuse before spending any time on the walks.
     if models.trans.is_none() {
         for step in &plan.steps {
@@ -158,6 +164,7 @@ pub fn run(plan: &Plan, models: &Models, params: EngineParams) -> Result<Perform
         }
     };
     for (i, step) in plan.steps.iter().enumerate() {
+        progress(i, plan.steps.len());
         let begin = all.len();
         match step {
             Step::Walk(w) => {
@@ -239,11 +246,16 @@ pub fn run(plan: &Plan, models: &Models, params: EngineParams) -> Result<Perform
             s.frames.end = all.len() - k;
         }
     }
+    progress(plan.steps.len(), plan.steps.len());
     // Smoothed with the seed in front, so that the first frames have their past.
     let all = super::smooth::smooth(&all, params.smoothing);
     let mut motion = Motion { fps: all.fps, root: all.root[k..].to_vec(), rotations: all.rotations[k..].to_vec() };
     if let Some(lock) = params.foot_lock {
-        motion = lock_feet(&motion, plan.scene.floor_height, lock);
+        let mut held = vec![false; motion.len()];
+        for ph in phases.iter().filter(|ph| ph.kind == PhaseKind::Hold) {
+            held[ph.frames.clone()].iter_mut().for_each(|h| *h = true);
+        }
+        motion = lock_feet_holding(&motion, plan.scene.floor_height, lock, &held);
     }
     Ok(Performance { motion, segments, phases })
 }

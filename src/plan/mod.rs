@@ -51,6 +51,15 @@ impl Step {
             Step::Wait(w) => w.line,
         }
     }
+
+    /// A few words for progress reports: "walk 4.2 m to bed", "sit on", "wait 2 s".
+    pub fn describe(&self) -> String {
+        match self {
+            Step::Walk(w) => format!("walk {:.1} m{}", w.length, w.target.as_ref().map(|t| format!(" to {t}")).unwrap_or_default()),
+            Step::Act(a) => a.action.clone(),
+            Step::Wait(w) => format!("wait {} s", w.duration),
+        }
+    }
 }
 
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
