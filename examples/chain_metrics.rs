@@ -52,7 +52,7 @@ fn main() {
         let vertex = choreo::eval::vertex_track(m, mesh, skel, toe);
         // Skate over transition frames (each transition's own track, weighted by its length).
         let (mut sv, mut sj, mut n) = (0.0, 0.0, 0usize);
-        for ph in p.phases.iter().filter(|ph| matches!(ph.kind, PhaseKind::Into | PhaseKind::Out)) {
+        for ph in p.phases.iter().filter(|ph| matches!(ph.kind, PhaseKind::Into | PhaseKind::Out | PhaseKind::Step)) {
             let r = ph.frames.clone();
             let len = r.len();
             sv += foot_skate(&vertex[r.clone()], floor) * len as f32;
@@ -60,6 +60,21 @@ fn main() {
             n += len;
         }
         println!("{script}: {} frames ({:.1} s) in {took:.1} s, real-time ×{:.1}; transitions {n} frames: foot skate {:.2} cm/frame (toe vertex), {:.2} (toe joint)", m.len(), m.duration(), m.duration() as f64 / took, sv / n.max(1) as f32, sj / n.max(1) as f32);
+        // Walks: the planned length against the time taken.
+        let walks: Vec<&choreo::plan::Walk> = plan.steps.iter().filter_map(|s| if let Step::Walk(w) = s { Some(w) } else { None }).collect();
+        // Each walk's own phase (the second of real walking that ends a transition out is a walk
+        // phase of the action's line).
+        let walk_phases: Vec<_> = walks.iter().map(|w| p.phases.iter().find(|ph| matches!(ph.kind, PhaseKind::Walk | PhaseKind::Step) && ph.line == w.line).expect("every walk has its phase")).collect();
+        let planned: f32 = walks.iter().map(|w| w.length).sum();
+        let walk_frames: usize = walk_phases.iter().map(|ph| ph.frames.len()).sum();
+        let slowest = walks.iter().zip(&walk_phases).map(|(w, ph)| (w.length / (ph.frames.len().max(1) as f32 / 30.0), w.line)).fold((f32::MAX, 0), |a, b| if b.0 < a.0 { b } else { a });
+        println!("  walks: {} planned, {planned:.1} m in {:.1} s ({:.2} m/s); slowest line {} at {:.2} m/s", walks.len(), walk_frames as f32 / 30.0, planned / (walk_frames.max(1) as f32 / 30.0), slowest.1, slowest.0);
+        if std::env::var_os("WALKS").is_some() {
+            for (w, ph) in walks.iter().zip(&walk_phases) {
+                let speeds: Vec<String> = ph.frames.clone().step_by(30).map(|f| format!("{:.2}", m.root[(f + 30).min(m.len() - 1)].with_y(0.0).distance(m.root[f].with_y(0.0)))).collect();
+                println!("    line {}: {:.1} m planned, {} frames; m per second: {}", w.line, w.length, ph.frames.len(), speeds.join(" "));
+            }
+        }
         // Anchors over their holds.
         let acts: Vec<&choreo::plan::Act> = plan.steps.iter().filter_map(|s| if let Step::Act(a) = s { Some(a) } else { None }).collect();
         let holds: Vec<_> = p.phases.iter().filter(|ph| ph.kind == PhaseKind::Hold).collect();

@@ -36,7 +36,7 @@ pub fn lock_feet(m: &Motion, floor: f32, params: FootLock) -> Motion {
 
 /// `lock_feet`, where the frames marked in `held` (an action's hold: its anchor pose, which
 /// put the feet where the plan wants them) are right as they are: a contact that takes in
-/// any of them pins the foot where those frames have it, not at the contact's mean.
+/// any of them pins the foot where the nearest of them has it, not at the contact's mean.
 pub fn lock_feet_holding(m: &Motion, floor: f32, params: FootLock, held: &[bool]) -> Motion {
     let skel = Skeleton::get();
     let mesh = BodyMesh::get();
@@ -74,14 +74,20 @@ fn corrections(track: &[Vec3], floor: f32, params: FootLock, held: &[bool]) -> V
         runs.push(start..f);
     }
     for run in &runs {
-        let kept: Vec<usize> = run.clone().filter(|&i| held.get(i).copied().unwrap_or(false)).collect();
-        let pin = if kept.is_empty() {
-            run.clone().map(|i| track[i].with_y(0.0)).sum::<Vec3>() / run.len() as f32
-        } else {
-            kept.iter().map(|&i| track[i].with_y(0.0)).sum::<Vec3>() / kept.len() as f32
-        };
+        let is_held = |i: usize| held.get(i).copied().unwrap_or(false);
+        let mean = run.clone().map(|i| track[i].with_y(0.0)).sum::<Vec3>() / run.len() as f32;
         for i in run.clone() {
             let lift = (floor - track[i].y).max(0.0);
+            // A held frame stays where it is; the frames between holds slide the foot from the
+            // one hold's place to the next's; frames on one side of a hold keep its place.
+            let before = (run.start..=i).rev().find(|&k| is_held(k));
+            let after = (i..run.end).find(|&k| is_held(k));
+            let pin = match (before, after) {
+                (Some(a), Some(b)) if a == b => track[i].with_y(0.0),
+                (Some(a), Some(b)) => track[a].with_y(0.0).lerp(track[b].with_y(0.0), (i - a) as f32 / (b - a) as f32),
+                (Some(k), None) | (None, Some(k)) => track[k].with_y(0.0),
+                (None, None) => mean,
+            };
             offsets[i] = (pin - track[i].with_y(0.0)) + Vec3::Y * lift;
         }
     }
@@ -189,11 +195,12 @@ mod tests {
         let mesh = BodyMesh::get();
         let toe = mesh.toe_tip(11);
         let held: Vec<bool> = (0..m.len()).map(|f| f >= 15).collect();
-        let want = mesh.skin_vertex(skel, &m.pose(skel, 17), toe).with_y(0.0);
+        let track = |m: &Motion, f: usize| mesh.skin_vertex(skel, &m.pose(skel, f), toe).with_y(0.0);
         let locked = lock_feet_holding(&m, 0.0, FootLock::default(), &held);
         for f in 0..m.len() {
-            let p = mesh.skin_vertex(skel, &locked.pose(skel, f), toe).with_y(0.0);
-            assert!(p.distance(want) < 0.011, "frame {f}: {p} vs the held frames' {want}");
+            // Before the hold, where its first frame has it; in the hold, where it is.
+            let want = track(&m, f.max(15));
+            assert!(track(&locked, f).distance(want) < 2e-3, "frame {f}: {} vs {want}", track(&locked, f));
         }
     }
 

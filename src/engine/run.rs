@@ -49,6 +49,8 @@ pub enum PhaseKind {
     /// TransNet out of a hold: into walking, or into a standing pose.
     Out,
     Wait,
+    /// A walk too short for WalkNet, from a standstill: TransNet into a standing pose at its end.
+    Step,
 }
 
 #[derive(Clone, Debug)]
@@ -91,8 +93,41 @@ pub struct Models {
     pub trans: Option<TransModel>,
 }
 
-/// How far along the next path (metres) the walking pose that ends a transition out is placed.
-pub const WALK_OUT: f32 = 0.6;
+/// How far along the next path (metres, at most half the walk) a transition out ends: in the
+/// first frame of the seed walk, whose second of real walking then follows along the path's
+/// direction there. WalkNet keeps the pace of the frames it is given: handed the transition's
+/// own frames (a start from standing), it slowed to 0.3 m/s and stayed there.
+pub const WALK_OUT: f32 = 0.8;
+
+/// Walks shorter than this (metres) that start from a standstill are a TransNet transition
+/// into a standing pose at their end, not WalkNet: a transition out into walking and WalkNet's
+/// second of data walking already cover 2 m, and a person takes a few steps, not a walk, to go
+/// 2 m.
+pub const SHORT_WALK: f32 = 2.5;
+
+/// The point `distance` along a walk's path (metres, following its corners) and the path's
+/// horizontal direction there (`fallback` for a path with no length).
+fn along_path(w: &crate::plan::Walk, distance: f32, fallback: Vec3) -> (Vec3, Vec3) {
+    let mut points: Vec<Vec3> = w.path.iter().map(|p| Vec3::from_array(*p)).collect();
+    if points.is_empty() {
+        points.push(Vec3::from_array(w.from));
+    }
+    let mut left = distance;
+    for seg in points.windows(2) {
+        let d = (seg[1] - seg[0]).with_y(0.0);
+        let len = d.length();
+        if len < 1e-6 {
+            continue;
+        }
+        if left <= len {
+            return (seg[0] + d * (left / len), d / len);
+        }
+        left -= len;
+    }
+    let end = *points.last().expect("at least one point");
+    let dir = points.windows(2).rev().map(|s| (s[1] - s[0]).with_y(0.0)).find(|d| d.length() > 1e-6).map_or(fallback, |d| d.normalize());
+    (end, dir)
+}
 
 /// A pose in the scene: pelvis position and local rotations.
 type Pose = (Vec3, [Quat; crate::body::JOINTS]);
@@ -106,12 +141,17 @@ fn anchor_pose(a: &crate::plan::Act) -> Result<Pose, EngineError> {
     Ok((Vec3::from_array(anchor.root), rot))
 }
 
-/// A standing pose where the body is, facing the way it faces: the inverse-kinematics anchor
-/// of the feet under the hips and the pelvis at standing height.
+/// A standing pose where the body is, facing the way it faces.
 fn standing_pose(m: &Motion, floor: f32) -> Result<Pose, EngineError> {
     let last = m.len() - 1;
-    let here = Vec3::new(m.root[last].x, floor, m.root[last].z);
-    let facing = (m.rotations[last][0] * Vec3::Z).with_y(0.0).normalize_or(Vec3::Z);
+    standing_pose_at(m.root[last], (m.rotations[last][0] * Vec3::Z).with_y(0.0).normalize_or(Vec3::Z), floor)
+}
+
+/// A standing pose at `at` (horizontally) facing `facing`: the inverse-kinematics anchor of
+/// the feet under the hips and the pelvis at standing height.
+fn standing_pose_at(at: Vec3, facing: Vec3, floor: f32) -> Result<Pose, EngineError> {
+    let here = Vec3::new(at.x, floor, at.z);
+    let facing = facing.with_y(0.0).normalize_or(Vec3::Z);
     let right = Vec3::Y.cross(facing).normalize_or(Vec3::X) * -1.0;
     let b = crate::body::dimensions::MAKEHUMAN;
     let keypoints = vec![(0, here + Vec3::Y * b.pelvis_height), (10, here - right * 0.11), (11, here + right * 0.11)];
@@ -156,7 +196,9 @@ pub fn run_reporting(plan: &Plan, models: &Models, params: EngineParams, mut pro
     let mut segments = Vec::new();
     let floor = plan.scene.floor_height;
     let fps = all.fps;
+    // Whether the body ends in a standing pose, and whether it is walking (the seed walks).
     let mut standing = false;
+    let mut moving = true;
     let mut phases: Vec<Phase> = Vec::new();
     let mark = |phases: &mut Vec<Phase>, line: usize, kind: PhaseKind, from: usize, to: usize| {
         if to > from {
@@ -167,6 +209,15 @@ pub fn run_reporting(plan: &Plan, models: &Models, params: EngineParams, mut pro
         progress(i, plan.steps.len());
         let begin = all.len();
         match step {
+            Step::Walk(w) if !moving && w.length < SHORT_WALK && models.trans.is_some() => {
+                let trans = models.trans.as_ref().expect("matched");
+                let (r, q) = standing_pose_at(Vec3::from_array(w.to), Vec3::from_array(w.facing), floor)?;
+                let t = trans.transition(&all, r, &q)?;
+                append(&mut all, t);
+                mark(&mut phases, w.line, PhaseKind::Step, begin, all.len());
+                segments.push(Segment { line: w.line, frames: begin - k..all.len() - k });
+                standing = true;
+            }
             Step::Walk(w) => {
                 let goals = walking_goals(w);
                 let (m, reached) = follow(&models.walk, &all, &goals, params.walk)?;
@@ -177,9 +228,11 @@ pub fn run_reporting(plan: &Plan, models: &Models, params: EngineParams, mut pro
                     return Err(EngineError::Stuck { line: w.line, goal: reached + 1, goals: goals.len() });
                 }
                 standing = false;
+                moving = true;
             }
             Step::Act(a) => {
                 let trans = models.trans.as_ref().expect("checked above");
+                moving = false;
                 let (root, rot) = anchor_pose(a)?;
                 let into = trans.transition(&all, root, &rot)?;
                 append(&mut all, into);
@@ -190,16 +243,25 @@ pub fn run_reporting(plan: &Plan, models: &Models, params: EngineParams, mut pro
                 }
                 mark(&mut phases, a.line, PhaseKind::Hold, held, all.len());
                 let out_from = all.len();
+                // Where the real walking that ends a transition out begins, if it does.
+                let mut walk_in = usize::MAX;
                 // Out: into the next walk's first steps, or standing if nothing follows here.
                 match plan.steps.get(i + 1) {
+                    // A short walk from here steps there itself (`SHORT_WALK`).
+                    Some(Step::Walk(next)) if next.length < SHORT_WALK => standing = false,
                     Some(Step::Walk(next)) => {
-                        let along = next.path.get(1).map(|p| Vec3::from_array(*p) - Vec3::from_array(next.from)).unwrap_or(Vec3::from_array(a.facing)).with_y(0.0).normalize_or(Vec3::from_array(a.facing));
-                        let from = Vec3::from_array(next.from);
-                        let placed = place_seed(&walking, from + along * WALK_OUT, along);
-                        let last = placed.len() - 1;
-                        let out = trans.transition(&all, placed.root[last], &placed.rotations[last])?;
+                        // Into the first frame of a second of real walking, then that second:
+                        // WalkNet goes on from a window of the data's walking, at its pace.
+                        let (at, along) = along_path(next, WALK_OUT.min(0.5 * next.length), Vec3::from_array(a.facing));
+                        let stride = walking.root[walking.len() - 1].with_y(0.0).distance(walking.root[0].with_y(0.0));
+                        let placed = place_seed(&walking, at + along * stride, along);
+                        let out = trans.transition(&all, placed.root[0], &placed.rotations[0])?;
                         append(&mut all, out);
+                        mark(&mut phases, a.line, PhaseKind::Out, out_from, all.len());
+                        walk_in = all.len();
+                        append(&mut all, Motion { fps: placed.fps, root: placed.root[1..].to_vec(), rotations: placed.rotations[1..].to_vec() });
                         standing = false;
+                        moving = true;
                     }
                     Some(Step::Act(_)) => standing = false,
                     _ => {
@@ -209,11 +271,16 @@ pub fn run_reporting(plan: &Plan, models: &Models, params: EngineParams, mut pro
                         standing = true;
                     }
                 }
-                mark(&mut phases, a.line, PhaseKind::Out, out_from, all.len());
+                if walk_in == usize::MAX {
+                    mark(&mut phases, a.line, PhaseKind::Out, out_from, all.len());
+                } else {
+                    mark(&mut phases, a.line, PhaseKind::Walk, walk_in, all.len());
+                }
                 segments.push(Segment { line: a.line, frames: begin - k..all.len() - k });
             }
             Step::Wait(w) => {
                 let trans = models.trans.as_ref().expect("checked above");
+                moving = false;
                 if !standing {
                     let (r, q) = standing_pose(&all, floor)?;
                     let t = trans.transition(&all, r, &q)?;
