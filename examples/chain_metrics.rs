@@ -1,7 +1,8 @@
 //! Issue 6's measurements of a TransNet checkpoint on chained scripts: foot skate over the
 //! transition frames (paper §4.3, right-toe vertex and toe joint), each anchor's keypoint error
 //! over its hold frames, the pelvis and feet while sitting, the joint-speed jump at every join
-//! between phases, and the real-time factor.
+//! between phases, the walks' pace, and the real-time factor. `NOLOCK=1` runs without the foot
+//! contact pass; `WALKS=1` prints each walk's pace second by second.
 //! `cargo run --release --example chain_metrics -- [TRANSNET_DIR] [SCRIPT ...]` (default: the
 //! shipped TransNet, and the example scripts with actions in `scripts/`).
 use choreo::body::joints::{joint_index, JOINT_NAMES};
@@ -25,7 +26,7 @@ fn main() {
     let dir = if args.first().is_some_and(|a| Path::new(a).is_dir()) { Some(args.remove(0)) } else { None };
     let mut scripts = args;
     if scripts.is_empty() {
-        scripts = ["demo", "grab_three_heights", "long_chain"].iter().map(|s| format!("scripts/{s}.choreo")).collect();
+        scripts = ["demo", "grab_three_heights", "long_chain", "afternoon"].iter().map(|s| format!("scripts/{s}.choreo")).collect();
     }
     let models = Models { walk: WalkModel::shipped().unwrap(), trans: Some(dir.map_or_else(TransModel::shipped, |d| TransModel::load(Path::new(&d))).unwrap()) };
     let skel = Skeleton::get();
@@ -38,7 +39,9 @@ fn main() {
             continue;
         };
         let t = std::time::Instant::now();
-        let p = match run(&plan, &models, EngineParams::default()) {
+        // `NOLOCK=1`: without the foot contact pass, to see the networks' own feet.
+        let params = if std::env::var_os("NOLOCK").is_some() { EngineParams { foot_lock: None, ..Default::default() } } else { EngineParams::default() };
+        let p = match run(&plan, &models, params) {
             Ok(p) => p,
             Err(e) => {
                 println!("{script}: {e}");

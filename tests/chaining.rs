@@ -4,11 +4,12 @@
 //! place follows the first directly, the script ends standing, and `choreo run --transnet`
 //! writes USD that validates. Without TransNet weights actions are refused (tests/cli.rs).
 //!
-//! The script walks only before its actions: WalkNet cannot be expected to walk on from an
-//! untrained network's transition (that is for the trained weights, `examples/chain_metrics`).
+//! A walk after an action starts from a second of real walking (the transition out ends in its
+//! first frame), so WalkNet walks on at its pace even after an untrained transition; a short
+//! walk from a standstill is a TransNet step instead.
 
 mod usd;
-use choreo::engine::run::{run, EngineParams, Models};
+use choreo::engine::run::{run, EngineParams, Models, PhaseKind};
 use choreo::engine::transition::TransModel;
 use choreo::engine::walk::WalkModel;
 use choreo::lang::compile::{compile_source, Options};
@@ -63,6 +64,30 @@ fn a_two_action_script_chains_walks_transitions_and_holds() {
     for (r, q) in p.motion.root.iter().zip(&p.motion.rotations) {
         assert!(r.is_finite() && q.iter().all(|q| (q.length() - 1.0).abs() < 1e-3));
     }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn after_an_action_walknet_walks_on_at_its_pace_and_a_short_walk_is_a_step() {
+    // The wardrobe, 11 m across the house to the fridge, then a step towards the kitchen table.
+    let script = "walk_to wardrobe\ngrab at 1.0m\nwalk_to fridge\ngrab at 1.2m\nwalk_to (6.9, -0.05)\n";
+    let plan = compile_source("walks.choreo", script.into(), None, &Options::default()).plan.expect("compiles");
+    let dir = std::env::temp_dir().join(format!("choreo-chain-walks-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    tiny_transnet(&dir);
+    let models = Models { walk: WalkModel::shipped().unwrap(), trans: Some(TransModel::load(&dir).unwrap()) };
+    let p = run(&plan, &models, EngineParams::default()).unwrap();
+    let walks: Vec<&choreo::plan::Walk> = plan.steps.iter().filter_map(|s| if let Step::Walk(w) = s { Some(w) } else { None }).collect();
+    let phase = |line: usize| p.phases.iter().find(|ph| ph.line == line && matches!(ph.kind, PhaseKind::Walk | PhaseKind::Step)).expect("each walk has its frames");
+    let long = walks.iter().find(|w| w.length > 8.0).expect("the walk across the house");
+    let frames = phase(long.line).frames.clone();
+    let speed = long.length / (frames.len() as f32 / 30.0);
+    assert!(speed > 0.9, "line {}: {:.1} m in {} frames ({speed:.2} m/s)", long.line, long.length, frames.len());
+    let short = walks.last().unwrap();
+    assert!(short.length < choreo::engine::run::SHORT_WALK, "{} m", short.length);
+    assert_eq!(phase(short.line).kind, PhaseKind::Step);
+    let end = p.motion.root.last().unwrap().with_y(0.0);
+    assert!(end.distance(Vec3::from_array(short.to).with_y(0.0)) < 0.05, "ends where the short walk ends: {end}");
     let _ = std::fs::remove_dir_all(&dir);
 }
 

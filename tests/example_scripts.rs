@@ -59,3 +59,8 @@ fn grabbing_at_three_heights_chains_the_grabs_at_one_place() {
 fn the_long_chain_of_actions_across_the_house_runs_through() {
     runs_and_reaches_every_action("long_chain");
 }
+
+#[test]
+fn the_three_minute_afternoon_runs_through() {
+    runs_and_reaches_every_action("afternoon");
+}
