@@ -3,8 +3,9 @@
 //! over its hold frames, the pelvis and feet while sitting, the joint-speed jump at every join
 //! between phases, the walks' pace, and the real-time factor. `NOLOCK=1` runs without the foot
 //! contact pass; `WALKS=1` prints each walk's pace second by second.
-//! `cargo run --release --example chain_metrics -- [TRANSNET_DIR] [SCRIPT ...]` (default: the
-//! shipped TransNet, and the example scripts with actions in `scripts/`).
+//! `cargo run --release --example chain_metrics -- [TRANSNET_DIR] [--hall SEED] [SCRIPT ...]`
+//! (default: the shipped TransNet, and the example scripts with actions in `scripts/`; with
+//! `--hall`, the scripts run in the generated Kenney hall of `common/room.rs`).
 use choreo::body::joints::{joint_index, JOINT_NAMES};
 use choreo::body::{mesh::BodyMesh, Skeleton, JOINTS};
 use choreo::engine::run::{run, EngineParams, Models, PhaseKind};
@@ -16,6 +17,9 @@ use choreo::plan::Step;
 use glam::Vec3;
 use std::path::Path;
 
+#[path = "common/room.rs"]
+mod room;
+
 fn main() {
     // As the binary runs the networks (src/main.rs): one thread.
     if std::env::var_os("RAYON_NUM_THREADS").is_none() {
@@ -23,6 +27,16 @@ fn main() {
         unsafe { std::env::set_var("RAYON_NUM_THREADS", "1") };
     }
     let mut args: Vec<String> = std::env::args().skip(1).collect();
+    // `--hall SEED`: the scripts run in the generated Kenney hall instead of their scene.
+    let mut opts = Options::default();
+    if let Some(i) = args.iter().position(|a| a == "--hall") {
+        let seed: u64 = args.get(i + 1).and_then(|s| s.parse().ok()).expect("--hall SEED");
+        args.drain(i..i + 2);
+        let dir = std::env::temp_dir().join(format!("choreo-chain-hall-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        opts.scene = Some(room::large_room(&dir, seed));
+        println!("scene: the generated hall, seed {seed} ({})", opts.scene.as_ref().unwrap().display());
+    }
     let dir = if args.first().is_some_and(|a| Path::new(a).is_dir()) { Some(args.remove(0)) } else { None };
     let mut scripts = args;
     if scripts.is_empty() {
@@ -33,9 +47,9 @@ fn main() {
     let mesh = BodyMesh::get();
     let toe = choreo::eval::right_toe_vertex(mesh);
     for script in &scripts {
-        let out = compile_path(Path::new(script), &Options::default());
+        let out = compile_path(Path::new(script), &opts);
         let Some(plan) = out.plan else {
-            println!("{script}: does not compile");
+            println!("{script}: does not compile: {}", out.diagnostics.iter().map(|d| d.message.clone()).collect::<Vec<_>>().join("; "));
             continue;
         };
         let t = std::time::Instant::now();
@@ -69,9 +83,11 @@ fn main() {
         // phase of the action's line).
         let walk_phases: Vec<_> = walks.iter().map(|w| p.phases.iter().find(|ph| matches!(ph.kind, PhaseKind::Walk | PhaseKind::Step) && ph.line == w.line).expect("every walk has its phase")).collect();
         let planned: f32 = walks.iter().map(|w| w.length).sum();
+        let covered = |r: &std::ops::Range<usize>| r.clone().skip(1).map(|f| m.root[f].with_y(0.0).distance(m.root[f - 1].with_y(0.0))).sum::<f32>();
         let walk_frames: usize = walk_phases.iter().map(|ph| ph.frames.len()).sum();
-        let slowest = walks.iter().zip(&walk_phases).map(|(w, ph)| (w.length / (ph.frames.len().max(1) as f32 / 30.0), w.line)).fold((f32::MAX, 0), |a, b| if b.0 < a.0 { b } else { a });
-        println!("  walks: {} planned, {planned:.1} m in {:.1} s ({:.2} m/s); slowest line {} at {:.2} m/s", walks.len(), walk_frames as f32 / 30.0, planned / (walk_frames.max(1) as f32 / 30.0), slowest.1, slowest.0);
+        let walked: f32 = walk_phases.iter().map(|ph| covered(&ph.frames)).sum();
+        let slowest = walk_phases.iter().filter(|ph| ph.frames.len() > 30).map(|ph| (covered(&ph.frames) / (ph.frames.len() as f32 / 30.0), ph.line)).fold((f32::MAX, 0), |a, b| if b.0 < a.0 { b } else { a });
+        println!("  walks: {} planned, {planned:.1} m; their frames cover {walked:.1} m in {:.1} s ({:.2} m/s; slowest of over a second, line {} at {:.2} m/s)", walks.len(), walk_frames as f32 / 30.0, walked / (walk_frames.max(1) as f32 / 30.0), slowest.1, slowest.0);
         if std::env::var_os("WALKS").is_some() {
             for (w, ph) in walks.iter().zip(&walk_phases) {
                 let speeds: Vec<String> = ph.frames.clone().step_by(30).map(|f| format!("{:.2}", m.root[(f + 30).min(m.len() - 1)].with_y(0.0).distance(m.root[f].with_y(0.0)))).collect();
