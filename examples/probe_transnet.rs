@@ -15,6 +15,10 @@ fn err(s: &choreo::body::Skeleton, a: &Motion, b: &Motion) -> f32 {
     }
     e / a.len() as f32
 }
+/// Mean horizontal root error.
+fn root_err(a: &Motion, b: &Motion) -> f32 {
+    a.root.iter().zip(&b.root).map(|(x, y)| x.with_y(0.0).distance(y.with_y(0.0))).sum::<f32>() / a.len() as f32
+}
 fn main() {
     let ds = Dataset::load(Path::new("data/transitions.safetensors")).unwrap();
     let model = match std::env::args().nth(1) {
@@ -24,6 +28,7 @@ fn main() {
     let s = choreo::body::Skeleton::get();
     let raw = std::env::var_os("RAW").is_some();
     let (mut tn, mut tl, mut n) = (0.0, 0.0, 0);
+    let (mut rn, mut rl) = (0.0, 0.0);
     let mut per: Vec<(String, f32, f32)> = Vec::new();
     for c in (0..ds.clips()).filter(|&c| ds.validation[c] && !ds.names[c].contains("mirrored")) {
         let m = decode(ds.clip(c), 30.0);
@@ -43,10 +48,11 @@ fn main() {
             let mut lerp = Motion::new(30.0);
             for i in 1..=59 { let t = i as f32 / 60.0; lerp.push(r0.lerp(m.root[a], t), std::array::from_fn(|j| q0[j].slerp(m.rotations[a][j], t))); }
             cn += err(s, &out, &truth); cl += err(s, &lerp, &truth); k += 1;
+            rn += root_err(&out, &truth); rl += root_err(&lerp, &truth);
             start += 90;
         }
         if k > 0 { per.push((ds.names[c].clone(), cn / k as f32 * 100.0, cl / k as f32 * 100.0)); tn += cn; tl += cl; n += k; }
     }
     for (nm, a, b) in &per { if std::env::var("ALL").is_ok() || !nm.contains("walk") { println!("{nm}: {a:.2} vs {b:.2}"); } }
-    println!("{} clips, {n} windows: TransNet {:.2} cm, linear {:.2} cm", per.len(), tn / n as f32 * 100.0, tl / n as f32 * 100.0);
+    println!("{} clips, {n} windows: TransNet {:.2} cm, linear {:.2} cm per joint; horizontal root {:.2} cm against {:.2}", per.len(), tn / n as f32 * 100.0, tl / n as f32 * 100.0, rn / n as f32 * 100.0, rl / n as f32 * 100.0);
 }

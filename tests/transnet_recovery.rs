@@ -24,7 +24,7 @@ fn masked_frames_of_a_held_out_clip_come_back_closer_than_linear_interpolation()
     let infilled = c.infilled().len();
     assert!(m.len() >= c.frames, "the clip has {} frames", m.len());
     let (mut net, mut linear, mut windows) = (0.0, 0.0, 0);
-    for start in (0..=m.len() - c.frames).step_by(15) {
+    for start in (0..=m.len() - c.frames).step_by(5) {
         let seed = Motion { fps: m.fps, root: m.root[start..start + c.seed].to_vec(), rotations: m.rotations[start..start + c.seed].to_vec() };
         let anchor = start + c.frames - 1;
         let truth = Motion { fps: m.fps, root: m.root[start + c.seed..anchor].to_vec(), rotations: m.rotations[start + c.seed..anchor].to_vec() };
