@@ -10,10 +10,10 @@ use std::path::Path;
 fn fixture_poses() -> PoseSet {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/mocap");
     let (mut set, summary) = poses::build(&dir, |_, _| {}).unwrap();
-    assert_eq!(summary.clips, 4, "the Bandai walk, the CMU reach, the HDM05 floor deposit and grab");
-    assert_eq!(set.names.len(), 8, "each clip and its mirror");
+    assert_eq!(summary.clips, 3, "the Bandai walk, the CMU reach and the HDM05 grab");
+    assert_eq!(set.names.len(), 6, "each clip and its mirror");
     // Hold out the last clip and its mirror.
-    set.validation = vec![false, false, false, false, false, false, true, true];
+    set.validation = vec![false, false, false, false, true, true];
     set
 }
 

@@ -10,8 +10,8 @@ use std::path::Path;
 fn fixture_dataset() -> dataset::Dataset {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/mocap");
     let (mut ds, summary) = dataset::build_all(&dir, TransNetConfig::TINY.frames, |_, _| {}).unwrap();
-    assert_eq!(summary.clips, 4, "the walk, the reach, the grab and the floor deposit");
-    // Hold out the HDM05 clips (and their mirrors).
+    assert_eq!(summary.clips, 3, "the walk, the reach and the grab");
+    // Hold out the HDM05 grab (and its mirror).
     ds.validation = ds.names.iter().map(|n| n.starts_with("HDM")).collect();
     ds
 }
