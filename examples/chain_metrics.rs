@@ -114,6 +114,13 @@ fn main() {
                 let dev = h.frames.clone().map(|f| (pos[f][0].y - kp[1]).abs()).fold(0.0, f32::max);
                 let feet = h.frames.clone().map(|f| [10, 11].iter().map(|&j| pos[f][j].y - floor - choreo::ik::standing_height(j)).fold(0.0, f32::max)).fold(0.0, f32::max);
                 line += &format!("; pelvis within {:.1} cm of seat + offset, feet at most {:.1} cm off the floor", dev * 100.0, feet * 100.0);
+                // Sitting down: the transition into the hold. Does the pelvis sink below where
+                // it sits, and do the feet slide?
+                if let Some(into) = p.phases.iter().find(|ph| ph.kind == PhaseKind::Into && ph.line == a.line) {
+                    let lowest = into.frames.clone().map(|f| pos[f][0].y).fold(f32::MAX, f32::min) - kp[1];
+                    let slide = [10usize, 11].map(|j| joint_skate(&pos[into.frames.clone()].iter().map(|f| f[j]).collect::<Vec<_>>()));
+                    line += &format!("; sitting down: pelvis at lowest {:+.1} cm from its seated height, toe joints skate {:.2} / {:.2} cm/frame", lowest * 100.0, slide[0], slide[1]);
+                }
             }
             println!("{line}");
         }
