@@ -170,6 +170,22 @@ fn eval_measures_a_clip_as_a_table_or_json() {
 }
 
 #[test]
+fn eval_of_a_script_with_actions_measures_its_walks_and_its_transitions() {
+    let script = temp("eval-act.choreo");
+    std::fs::write(&script, "walk_to wardrobe\ngrab at 1.2m\nwalk_to fridge\n").unwrap();
+    let out = choreo(&["eval", script.to_str().unwrap(), "--format", "json"]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let lines: Vec<u64> = v["walks"].as_array().unwrap().iter().map(|w| w["line"].as_u64().unwrap()).collect();
+    assert_eq!(lines.first(), Some(&1), "{v}");
+    assert_eq!(lines.last(), Some(&3), "{v}");
+    // Into the grab, out of it into walking: two transitions of 59 infilled frames and more.
+    assert!(v["transitions"]["frames"].as_u64().unwrap() >= 2 * 59, "{v}");
+    assert!(v["transitions"]["foot_skate_joint"].as_f64().unwrap() < 1.1, "{v}");
+    assert!(v["metrics"]["final_goal_error"].as_f64().unwrap() < 0.3, "{v}");
+}
+
+#[test]
 fn eval_runs_a_walk_script_and_measures_it_against_its_plan() {
     let script = temp("eval-walk.choreo");
     std::fs::write(&script, "walk_to sofa\n").unwrap();
