@@ -109,6 +109,12 @@ fn main() {
                     }
                 }
             }
+            if std::env::var_os("HOLDS").is_some() {
+                for f in h.frames.clone() {
+                    let e: Vec<String> = a.keypoints.iter().map(|(j, kp)| { let i = joint_index(j).unwrap(); format!("{j} {:.1}", pos[f][i].distance(Vec3::from_array(*kp) + Vec3::Y * choreo::ik::standing_height(i)) * 100.0) }).collect();
+                    println!("    frame {} of {:?}: {}", f, h.frames, e.join(", "));
+                }
+            }
             let mut line = format!("  line {} `{}`: keypoints within {:.1} cm over the hold (worst {})", a.line, a.action, worst.0 * 100.0, worst.1);
             if a.action == "sit on" && let Some(kp) = a.keypoints.get("pelvis") {
                 let dev = h.frames.clone().map(|f| (pos[f][0].y - kp[1]).abs()).fold(0.0, f32::max);

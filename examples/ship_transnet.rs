@@ -17,7 +17,7 @@ fn main() {
     t.insert("batch".into(), state.batch.to_string());
     t.insert("learning rate".into(), format!("{:e}", state.lr));
     t.insert("curriculum".into(), format!("mask grown from the 4 frames before the anchor to all {} over {} steps", state.config.infilled().len(), state.curriculum));
-    t.insert("loss".into(), format!("weighted L2 on the masked frames' normalized features + {} × the same on their frame-to-frame differences (from step 3,500)", state.velocity_weight));
+    t.insert("loss".into(), format!("weighted L2 on the masked frames' normalized features + {} × the same on their frame-to-frame differences", state.velocity_weight));
     t.insert("sampling".into(), "sit clips 20×, other clips that are not walking 3×, walking 1×".into());
     t.insert("train loss".into(), format!("{:.4}", state.train_loss));
     if let Some(v) = state.validation {

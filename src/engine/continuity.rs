@@ -6,9 +6,8 @@
 //! as a jump at the join (and, smoothed, as a wobble at the start of a hold). This pass
 //! measures both errors against a constant-velocity extrapolation — of the seed forwards
 //! to the first infilled frame, of the infilled frames forwards to the target — and fades
-//! each correction out across the infilled frames with a raised cosine, so that the
-//! network's motion is kept in the middle and both joins are continuous in position and
-//! velocity.
+//! each correction out over `FADE_FRAMES` with a raised cosine, so that the network's motion
+//! is kept in the middle and both joins are continuous in position and velocity.
 
 use crate::body::JOINTS;
 use crate::motion::Motion;
@@ -46,12 +45,19 @@ fn apply(frame: (&mut Vec3, &mut [Quat; JOINTS]), by: &(Vec3, [Quat; JOINTS]), w
     }
 }
 
+/// Frames over which each correction fades out. Measured on the transitions cache's held-out
+/// windows with the shipped weights (`examples/probe_transnet.rs`), in mean joint error against
+/// the truth: 8.99 cm fading across all 59 frames, 7.85 over 30, 7.54 over 15, 7.63 over 8;
+/// the network's frames unjoined, 8.04. Over 15 frames the joins stay as smooth (largest jump
+/// at a join 0.49–1.05× the neighbouring phases' fastest joint, against 0.49–1.07 over 59).
+const FADE_FRAMES: usize = 15;
+
 /// Frames over which the infilled frames' velocity into the target is measured.
 const VELOCITY_FRAMES: usize = 5;
 
 /// Joins `infilled` (the frames between `before`'s last frame and `target`) to both: the last
 /// two frames of `before` fix where the first infilled frame should be, and the last few
-/// infilled frames where the target should be; both errors are faded out across the frames.
+/// infilled frames where the target should be; both errors are faded out from their ends.
 /// Fewer than two infilled frames, or fewer than two frames before, leave them unchanged.
 pub fn join(before: &Motion, infilled: &mut Motion, target: (Vec3, &[Quat; JOINTS])) {
     let (n, b) = (infilled.len(), before.len());
@@ -66,13 +72,15 @@ pub fn join(before: &Motion, infilled: &mut Motion, target: (Vec3, &[Quat; JOINT
     let k = VELOCITY_FRAMES.min(n - 1);
     let expected_target = extrapolate((infilled.root[n - 1 - k], &infilled.rotations[n - 1 - k]), (infilled.root[n - 1], &infilled.rotations[n - 1]), k);
     let end = difference((expected_target.0, &expected_target.1), target);
+    let fade = FADE_FRAMES.clamp(1, n);
+    let cosine = |t: f32| 0.5 * (1.0 + (std::f32::consts::PI * t.min(1.0)).cos());
     for i in 0..n {
-        // 1 at the first infilled frame, 0 at the last; the end's weight mirrors it.
-        let t = i as f32 / (n - 1) as f32;
-        let w_start = 0.5 * (1.0 + (std::f32::consts::PI * t).cos());
+        // 1 at the first infilled frame, 0 `fade` frames on; the end's weight mirrors it.
+        let w_start = cosine(i as f32 / (fade - 1).max(1) as f32);
+        let w_end = cosine((n - 1 - i) as f32 / (fade - 1).max(1) as f32);
         let (root, rot) = (&mut infilled.root[i], &mut infilled.rotations[i]);
         apply((root, rot), &start, w_start);
-        apply((root, rot), &end, 1.0 - w_start);
+        apply((root, rot), &end, w_end);
     }
 }
 

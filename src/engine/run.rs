@@ -314,8 +314,16 @@ pub fn run_reporting(plan: &Plan, models: &Models, params: EngineParams, mut pro
         }
     }
     progress(plan.steps.len(), plan.steps.len());
-    // Smoothed with the seed in front, so that the first frames have their past.
-    let all = super::smooth::smooth(&all, params.smoothing);
+    // Smoothed with the seed in front, so that the first frames have their past. A hold is the
+    // anchor pose itself, with no network noise to smooth: it keeps its frames exactly, and the
+    // transitions on either side are smoothed towards it.
+    let mut smoothed = super::smooth::smooth(&all, params.smoothing);
+    for ph in phases.iter().filter(|ph| ph.kind == PhaseKind::Hold) {
+        let frames = ph.frames.start + k..ph.frames.end + k;
+        smoothed.root[frames.clone()].copy_from_slice(&all.root[frames.clone()]);
+        smoothed.rotations[frames.clone()].copy_from_slice(&all.rotations[frames]);
+    }
+    let all = smoothed;
     let mut motion = Motion { fps: all.fps, root: all.root[k..].to_vec(), rotations: all.rotations[k..].to_vec() };
     if let Some(lock) = params.foot_lock {
         let mut held = vec![false; motion.len()];
