@@ -244,7 +244,7 @@ pub fn run_reporting(plan: &Plan, models: &Models, params: EngineParams, mut pro
                 mark(&mut phases, a.line, PhaseKind::Hold, held, all.len());
                 let out_from = all.len();
                 // Where the real walking that ends a transition out begins, if it does.
-                let mut walk_in = usize::MAX;
+                let mut walk_in = None;
                 // Out: into the next walk's first steps, or standing if nothing follows here.
                 match plan.steps.get(i + 1) {
                     // A short walk from here steps there itself (`SHORT_WALK`).
@@ -258,7 +258,7 @@ pub fn run_reporting(plan: &Plan, models: &Models, params: EngineParams, mut pro
                         let out = trans.transition(&all, placed.root[0], &placed.rotations[0])?;
                         append(&mut all, out);
                         mark(&mut phases, a.line, PhaseKind::Out, out_from, all.len());
-                        walk_in = all.len();
+                        walk_in = Some(all.len());
                         append(&mut all, Motion { fps: placed.fps, root: placed.root[1..].to_vec(), rotations: placed.rotations[1..].to_vec() });
                         standing = false;
                         moving = true;
@@ -271,10 +271,9 @@ pub fn run_reporting(plan: &Plan, models: &Models, params: EngineParams, mut pro
                         standing = true;
                     }
                 }
-                if walk_in == usize::MAX {
-                    mark(&mut phases, a.line, PhaseKind::Out, out_from, all.len());
-                } else {
-                    mark(&mut phases, a.line, PhaseKind::Walk, walk_in, all.len());
+                match walk_in {
+                    None => mark(&mut phases, a.line, PhaseKind::Out, out_from, all.len()),
+                    Some(w) => mark(&mut phases, a.line, PhaseKind::Walk, w, all.len()),
                 }
                 segments.push(Segment { line: a.line, frames: begin - k..all.len() - k });
             }

@@ -65,8 +65,8 @@ impl WalkModel {
         let mut varmap = VarMap::new();
         let net = WalkNet::new(state.config, VarBuilder::from_varmap(&varmap, DType::F32, &device))?;
         varmap.load(dir.join("model.safetensors"))?;
-        let stats = candle_core::safetensors::load(dir.join("stats.safetensors"), &device)?;
-        Ok(WalkModel { net, mean: stats["mean"].to_vec1()?, std: stats["std"].to_vec1()?, device })
+        let (mean, std) = crate::nets::card::checkpoint_stats(dir)?;
+        Ok(WalkModel { net, mean, std, device })
     }
 
     /// The weights that ship in the binary (`assets/models/walknet.safetensors`, described by

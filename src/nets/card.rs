@@ -56,6 +56,12 @@ pub fn checkpoint_with_stats(dir: &Path) -> Result<Vec<u8>> {
     to_bytes(&tensors)
 }
 
+/// A training checkpoint folder's normalization statistics (`stats.safetensors`): mean, std.
+pub fn checkpoint_stats(dir: &Path) -> Result<(Vec<f32>, Vec<f32>)> {
+    let stats = candle_core::safetensors::load(dir.join("stats.safetensors"), &Device::Cpu)?;
+    Ok((stats["mean"].to_vec1()?, stats["std"].to_vec1()?))
+}
+
 /// Takes the statistics out of shipped tensors, leaving the network's.
 pub fn take_stats(tensors: &mut HashMap<String, Tensor>) -> Result<(Vec<f32>, Vec<f32>)> {
     let mut take = |name: &str| tensors.remove(name).ok_or_else(|| candle_core::Error::Msg(format!("no {name} in the weights"))).and_then(|t| t.to_vec1::<f32>());
