@@ -58,11 +58,11 @@ impl TransModel {
         Ok(TransModel { net, mean, std, device })
     }
 
-    /// Random weights (tests, benchmarks).
+    /// Random weights, always the same ones (tests, benchmarks).
     pub fn untrained(config: TransNetConfig) -> Result<TransModel> {
         let device = Device::Cpu;
         let varmap = VarMap::new();
-        let net = TransNet::new(config, VarBuilder::from_varmap(&varmap, DType::F32, &device))?;
+        let net = TransNet::new(config, crate::nets::seeded::var_builder(&varmap, 1, &device))?;
         Ok(TransModel { net, mean: vec![0.0; FEATURES], std: vec![1.0; FEATURES], device })
     }
 

@@ -85,11 +85,11 @@ impl WalkModel {
         Ok(WalkModel { net, mean, std, device })
     }
 
-    /// A model with fresh weights and unit statistics (tests).
+    /// A model with fresh weights (always the same ones) and unit statistics (tests).
     pub fn untrained(config: WalkNetConfig) -> Result<WalkModel> {
         let device = Device::Cpu;
         let varmap = VarMap::new();
-        let net = WalkNet::new(config, VarBuilder::from_varmap(&varmap, DType::F32, &device))?;
+        let net = WalkNet::new(config, crate::nets::seeded::var_builder(&varmap, 1, &device))?;
         Ok(WalkModel { net, mean: vec![0.0; FEATURES], std: vec![1.0; FEATURES], device })
     }
 

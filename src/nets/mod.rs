@@ -1,6 +1,7 @@
 //! The networks, in candle: WalkNet (`walknet`), TransNet (`transnet`) and the pose prior
 //! (`prior`), with the pieces they share (`layers`, differentiable `rotation`s and forward
-//! kinematics `fk`), a resumable Adam (`adam`) and the form they ship in (`card`).
+//! kinematics `fk`), a resumable Adam (`adam`), weights drawn from a seed (`seeded`) and the
+//! form they ship in (`card`).
 
 pub mod adam;
 pub mod card;
@@ -8,5 +9,6 @@ pub mod fk;
 pub mod layers;
 pub mod prior;
 pub mod rotation;
+pub mod seeded;
 pub mod transnet;
 pub mod walknet;

@@ -8,40 +8,7 @@ use candle_core::{Device, Result, Tensor};
 use candle_nn::VarMap;
 use std::path::Path;
 
-/// xorshift64.
-#[derive(Clone, Copy, Debug)]
-pub struct Rng(pub u64);
-
-impl Rng {
-    /// Seeded by the run's seed and the step it starts at.
-    pub fn at_step(seed: u64, step: u64) -> Rng {
-        Rng(seed.max(1) ^ (step.wrapping_mul(0x9E37_79B9_7F4A_7C15)).max(1))
-    }
-
-    pub fn next(&mut self) -> u64 {
-        let r = &mut self.0;
-        *r ^= *r << 13;
-        *r ^= *r >> 7;
-        *r ^= *r << 17;
-        *r
-    }
-
-    /// Uniform in `0..n` (`n` ≥ 1).
-    pub fn below(&mut self, n: usize) -> usize {
-        (self.next() % n.max(1) as u64) as usize
-    }
-
-    /// Uniform in (0, 1].
-    pub fn unit(&mut self) -> f64 {
-        ((self.next() >> 11) as f64 + 1.0) / (1u64 << 53) as f64
-    }
-
-    /// Standard normal (Box–Muller).
-    pub fn normal(&mut self) -> f32 {
-        let (a, b) = (self.unit(), self.unit());
-        ((-2.0 * a.ln()).sqrt() * (std::f64::consts::TAU * b).cos()) as f32
-    }
-}
+pub use crate::nets::seeded::Rng;
 
 fn replace(dir: &Path, name: &str, write: impl FnOnce(&Path) -> Result<()>) -> Result<()> {
     let tmp = dir.join(format!("{name}.tmp"));

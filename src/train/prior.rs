@@ -11,7 +11,7 @@ use crate::nets::fk::Fk;
 use crate::nets::prior::{PosePrior, PriorConfig};
 use crate::nets::rotation::matrices_from_6d;
 use candle_core::{DType, Device, Result, Tensor, D};
-use candle_nn::{VarBuilder, VarMap};
+use candle_nn::VarMap;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
@@ -95,7 +95,7 @@ impl Trainer {
     pub fn new(opts: &Options, set: &PoseSet) -> Result<Trainer> {
         let device = Device::Cpu;
         let mut varmap = VarMap::new();
-        let net = PosePrior::new(opts.config, VarBuilder::from_varmap(&varmap, DType::F32, &device))?;
+        let net = PosePrior::new(opts.config, crate::nets::seeded::var_builder(&varmap, opts.seed, &device))?;
         let mut adam = super::common::adam_for(&varmap, opts.lr)?;
         let mut state = State { step: 0, config: opts.config, lr: opts.lr, batch: opts.batch, train_loss: f32::NAN, validation: None, kl_weight: opts.kl_weight };
         if let Some(saved) = super::common::saved_state::<State>(&opts.dir)? {

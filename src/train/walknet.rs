@@ -15,8 +15,8 @@ use crate::motion::features::{decode, decode_frame, encode, FEATURES};
 use crate::motion::Motion;
 use crate::nets::adam::Adam;
 use crate::nets::walknet::{WalkNet, WalkNetConfig};
-use candle_core::{DType, Device, Result, Tensor};
-use candle_nn::{VarBuilder, VarMap};
+use candle_core::{Device, Result, Tensor};
+use candle_nn::VarMap;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
@@ -121,7 +121,7 @@ impl Trainer {
     pub fn new(opts: &Options, ds: &Dataset) -> Result<Trainer> {
         let device = Device::Cpu;
         let mut varmap = VarMap::new();
-        let net = WalkNet::new(opts.config, VarBuilder::from_varmap(&varmap, DType::F32, &device))?;
+        let net = WalkNet::new(opts.config, crate::nets::seeded::var_builder(&varmap, opts.seed, &device))?;
         let mut adam = super::common::adam_for(&varmap, opts.lr)?;
         let mut state = State { step: 0, config: opts.config, lr: opts.lr, batch: opts.batch, train_loss: f32::NAN, val_loss: None, best_val_loss: None, goals: "goal-ahead".into(), loss: "weighted".into() };
         let mut stats = None;
