@@ -2,7 +2,7 @@
 //! house and across a large generated hall (`common/room.rs`), and a 200 m loop.
 //!
 //! `cargo run --release --example walk_metrics -- [CHECKPOINT_DIR] [--paths N] [--seed S] [--loop-m M]`
-//! Environment: `BLEND`, `SWITCH`, `STRIDE`, `SMOOTH`, `LOCK` override the engine's
+//! Environment: `BLEND`, `SWITCH`, `STRIDE`, `LOOKAHEAD`, `PACE_FLOOR`, `SMOOTH`, `LOCK` override the engine's
 //! parameters, `SPACING` the distance between goals along a path.
 #[path = "common/room.rs"]
 mod room;
@@ -28,7 +28,7 @@ impl Rng {
 fn params() -> WalkParams {
     let env = |k: &str| std::env::var(k).ok().and_then(|v| v.parse::<f32>().ok());
     let d = WalkParams::default();
-    WalkParams { switch_radius: env("SWITCH").unwrap_or(d.switch_radius), blend: env("BLEND").unwrap_or(d.blend), stride: env("STRIDE").map_or(d.stride, |s| s as usize), ..d }
+    WalkParams { switch_radius: env("SWITCH").unwrap_or(d.switch_radius), blend: env("BLEND").unwrap_or(d.blend), stride: env("STRIDE").map_or(d.stride, |s| s as usize), lookahead: env("LOOKAHEAD").unwrap_or(d.lookahead), pace_floor: env("PACE_FLOOR").unwrap_or(d.pace_floor), ..d }
 }
 
 /// Walk `goals` from a seed placed at `start` facing the first goal, then the engine's passes:
@@ -76,7 +76,7 @@ fn scene_walks(model: &WalkModel, name: &str, scene: &Scene, paths: usize, rng: 
         let goals = &w.route.goals;
         let (m, reached) = walk(model, a, goals, scene.floor_height);
         let metrics = evaluate(&m, scene.floor_height, Some(&w.route.points), Some(w.end), Some(&grid));
-        println!("  {name} path {}: {:.1} m, {} goals, reached {reached}/{}", rows.len() + 1, w.route.length, goals.len(), goals.len());
+        println!("  {name} path {}: {:.1} m in {:.1} s, {} goals, reached {reached}/{}", rows.len() + 1, w.route.length, m.duration(), goals.len(), goals.len());
         if std::env::var("DEBUG").is_ok() {
             let last = goals.last().unwrap();
             let prev = &goals[goals.len().saturating_sub(2)];
@@ -93,6 +93,10 @@ fn scene_walks(model: &WalkModel, name: &str, scene: &Scene, paths: usize, rng: 
                 }
             }
             println!("    joints in blocked cells: {hits:?}");
+            let pace: Vec<String> = m.root.chunks(30).collect::<Vec<_>>().windows(2).map(|w| format!("{:.2}", w[0][0].with_y(0.0).distance(w[1][0].with_y(0.0)))).collect();
+            println!("    pace per second: {}", pace.join(" "));
+            let corners: Vec<String> = w.route.points.iter().map(|p| format!("({:.2},{:.2})", p.x, p.z)).collect();
+            println!("    route: {}", corners.join(" "));
             println!("    end {:?} last goal {:?} (tangent {:?}) previous goal {:?}; walk ends at {:?}", w.end, last.position, last.tangent, prev.position, m.root.last().unwrap());
         }
         rows.push(Row { length: w.route.length, seconds: m.duration(), reached: reached == goals.len(), m: metrics });
@@ -197,6 +201,12 @@ fn long_loop(model: &WalkModel, metres: f32) {
     let minute = 1800.min(m.len() / 2);
     let part = |a: usize, b: usize| evaluate(&Motion { fps: m.fps, root: m.root[a..b].to_vec(), rotations: m.rotations[a..b].to_vec() }, 0.0, None, None, None);
     let (first, last) = (part(0, minute), part(m.len() - minute, m.len()));
+    let pace = |a: usize, b: usize| m.root[a..b].windows(2).map(|w| w[0].with_y(0.0).distance(w[1].with_y(0.0))).sum::<f32>() / ((b - a - 1) as f32 / m.fps);
+    if std::env::var("DEBUG").is_ok() {
+        let per: Vec<String> = (0..m.len() / 150).map(|i| format!("{:.2}", pace(i * 150, (i + 1) * 150))).collect();
+        println!("    pace per 5 s: {}", per.join(" "));
+    }
+    println!("  pace, first minute: {:.2} m/s; last minute: {:.2} m/s", pace(0, minute), pace(m.len() - minute, m.len()));
     println!("  foot skate, first minute: {:.2} cm/frame (toe vertex), {:.2} (toe joint); last minute: {:.2}, {:.2}", first.foot_skate_vertex, first.foot_skate_joint, last.foot_skate_vertex, last.foot_skate_joint);
     println!("  speed: {:.2} ms per frame, real-time ×{:.1}", took * 1e3 / m.len() as f64, m.duration() as f64 / took);
 }

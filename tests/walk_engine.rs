@@ -29,7 +29,7 @@ fn following_goals_yields_valid_poses_and_stops_on_a_goal_it_cannot_reach() {
     let model = WalkModel::untrained(WalkNetConfig::TINY).unwrap();
     let s = place_seed(&seed(), Vec3::ZERO, Vec3::Z);
     let goals = [Goal { position: Vec3::new(0.0, 0.0, 1.0), tangent: Vec3::Z }, Goal { position: Vec3::new(0.0, 0.0, 2.0), tangent: Vec3::Z }];
-    let params = WalkParams { switch_radius: 0.5, max_frames_per_goal: 20, blend: 0.0, stride: 1 };
+    let params = WalkParams { max_frames_per_goal: 20, ..WalkParams::default() };
     let (m, reached) = follow(&model, &s, &goals, params).unwrap();
     assert!(reached <= goals.len());
     assert!(!m.is_empty() && m.len() <= 20 * goals.len(), "{} frames", m.len());

@@ -72,16 +72,49 @@ pub fn join(before: &Motion, infilled: &mut Motion, target: (Vec3, &[Quat; JOINT
     let k = VELOCITY_FRAMES.min(n - 1);
     let expected_target = extrapolate((infilled.root[n - 1 - k], &infilled.rotations[n - 1 - k]), (infilled.root[n - 1], &infilled.rotations[n - 1]), k);
     let end = difference((expected_target.0, &expected_target.1), target);
-    let fade = FADE_FRAMES.clamp(1, n);
-    let cosine = |t: f32| 0.5 * (1.0 + (std::f32::consts::PI * t.min(1.0)).cos());
+    let frames = FADE_FRAMES.clamp(1, n);
     for i in 0..n {
-        // 1 at the first infilled frame, 0 `fade` frames on; the end's weight mirrors it.
-        let w_start = cosine(i as f32 / (fade - 1).max(1) as f32);
-        let w_end = cosine((n - 1 - i) as f32 / (fade - 1).max(1) as f32);
+        // 1 at the first infilled frame, 0 `frames` on; the end's weight mirrors it.
+        let (w_start, w_end) = (fade(i, frames), fade(n - 1 - i, frames));
         let (root, rot) = (&mut infilled.root[i], &mut infilled.rotations[i]);
         apply((root, rot), &start, w_start);
         apply((root, rot), &end, w_end);
     }
+}
+
+/// The start of [`join`] for frames that come one at a time: the correction that carries
+/// `before`'s motion on into the first new frame, faded out over the next `FADE_FRAMES`.
+pub struct Carry {
+    by: (Vec3, [Quat; JOINTS]),
+    frame: usize,
+}
+
+impl Carry {
+    /// For a new stretch of frames starting with `first` after `before` (two frames or more).
+    pub fn new(before: &Motion, first: (Vec3, &[Quat; JOINTS])) -> Option<Carry> {
+        let b = before.len();
+        if b < 2 {
+            return None;
+        }
+        let expected = extrapolate((before.root[b - 2], &before.rotations[b - 2]), (before.root[b - 1], &before.rotations[b - 1]), 1);
+        Some(Carry { by: difference(first, (expected.0, &expected.1)), frame: 0 })
+    }
+
+    /// Corrects the next new frame; false once the correction has faded out.
+    pub fn correct(&mut self, root: &mut Vec3, rotations: &mut [Quat; JOINTS]) -> bool {
+        if self.frame >= FADE_FRAMES {
+            return false;
+        }
+        apply((root, rotations), &self.by, fade(self.frame, FADE_FRAMES));
+        self.frame += 1;
+        true
+    }
+}
+
+/// A raised cosine: 1 at frame 0, 0 from frame `frames - 1` on.
+fn fade(frame: usize, frames: usize) -> f32 {
+    let t = (frame as f32 / (frames.max(2) - 1) as f32).min(1.0);
+    0.5 * (1.0 + (std::f32::consts::PI * t).cos())
 }
 
 #[cfg(test)]
@@ -113,6 +146,25 @@ mod tests {
         assert!((2.0 - last - (last - infilled.root[8].x)).abs() < 0.05, "the last step leads into the target: {last}");
         // In between, it only moves forwards.
         assert!(infilled.root.windows(2).all(|w| w[1].x > w[0].x));
+    }
+
+    #[test]
+    fn a_carry_closes_the_gap_to_new_frames_and_fades_out() {
+        let before = motion(&[still(Vec3::new(-0.1, 1.0, 0.0), 0.0), still(Vec3::new(0.0, 1.0, 0.0), 0.0)]);
+        // New frames start 0.5 m ahead, turned 0.4 rad, and walk on at 0.1 m/frame.
+        let mut c = Carry::new(&before, (Vec3::new(0.6, 1.0, 0.0), &still(Vec3::ZERO, 0.4).1)).unwrap();
+        let mut xs = Vec::new();
+        for i in 0..20 {
+            let (mut root, mut rot) = still(Vec3::new(0.6 + 0.1 * i as f32, 1.0, 0.0), 0.4);
+            let corrected = c.correct(&mut root, &mut rot);
+            assert_eq!(corrected, i < FADE_FRAMES);
+            if i == 0 {
+                assert!((root.x - 0.1).abs() < 1e-5 && rot[3].angle_between(Quat::IDENTITY) < 1e-4, "the first frame carries on");
+            }
+            xs.push(root.x);
+        }
+        assert!(xs.windows(2).all(|w| w[1] > w[0]), "only forwards: {xs:?}");
+        assert!((xs[19] - 2.5).abs() < 1e-5, "the new frames themselves after the fade");
     }
 
     #[test]

@@ -13,7 +13,6 @@ use crate::nav::Goal;
 use crate::plan::{Plan, Step};
 use glam::{Quat, Vec3};
 
-const SEED: &[u8] = include_bytes!("../../assets/motion/seed_walk.npz");
 
 #[derive(Debug, thiserror::Error)]
 pub enum EngineError {
@@ -27,10 +26,7 @@ pub enum EngineError {
     Net(#[from] candle_core::Error),
 }
 
-/// The seed walk (one second of real walking, last frame at the origin facing +Z).
-pub fn seed_walk() -> Motion {
-    crate::data::amass::from_bytes("assets/motion/seed_walk.npz", SEED, false).expect("assets/motion/seed_walk.npz is built by `cargo run --example make_seed`")
-}
+pub use super::walk::seed_walk;
 
 /// The motion of a plan, and which frames animate which statement.
 pub struct Performance {

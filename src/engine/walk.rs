@@ -30,12 +30,29 @@ pub struct WalkParams {
     /// Frames kept from each forecast (the paper: 1). Frames are still blended where
     /// forecasts overlap; a goal switch starts a new forecast at once.
     pub stride: usize,
+    /// How far ahead along the goals WalkNet is aimed (metres; `pursuit`): the pace it keeps.
+    /// 0 aims at the next goal itself.
+    pub lookahead: f32,
+    /// Slowest pace (m/s, over the last second) WalkNet may fall to away from the walk's end
+    /// before it reads a second of the seed walk again instead of its own frames (0: never).
+    /// Its data has slow walks too, and a walk that slowed into one stayed in it: on a 200 m
+    /// loop the pace held 1.3–1.5 m/s for 155 s, then fell to 0.2–0.4 m/s for good.
+    pub pace_floor: f32,
 }
 
 impl Default for WalkParams {
     fn default() -> Self {
-        WalkParams { switch_radius: 0.5, max_frames_per_goal: 300, blend: 0.0, stride: 1 }
+        WalkParams { switch_radius: 0.5, max_frames_per_goal: 300, blend: 0.0, stride: 1, lookahead: 1.5, pace_floor: 0.8 }
     }
+}
+
+const SEED: &[u8] = include_bytes!("../../assets/motion/seed_walk.npz");
+
+/// The seed walk (one second of real walking, last frame at the origin facing +Z): where
+/// every walk starts from, and what a stalled walk reads again (`WalkParams::pace_floor`).
+pub fn seed_walk() -> Motion {
+    static WALK: std::sync::OnceLock<Motion> = std::sync::OnceLock::new();
+    WALK.get_or_init(|| crate::data::amass::from_bytes("assets/motion/seed_walk.npz", SEED, false).expect("assets/motion/seed_walk.npz is built by `cargo run --example make_seed`")).clone()
 }
 
 const SHIPPED_WEIGHTS: &[u8] = include_bytes!("../../assets/models/walknet.safetensors");
@@ -137,6 +154,9 @@ const FINAL_REACH: f32 = 0.5;
 /// How far past the last goal WalkNet is aimed (metres): a goal spacing.
 const FINAL_LOOKAHEAD: f32 = 1.0;
 
+/// A stalled walk this close to its end (metres) walks on as it is: it is arriving.
+const REFRESH_CLEAR_OF_END: f32 = 2.0;
+
 /// How far past its closest approach to the final goal a walk goes before it is cut there
 /// (enough that the noise of a few frames does not end the walk early).
 const FINAL_OVERSHOOT: f32 = 0.25;
@@ -170,6 +190,7 @@ pub fn follow(model: &WalkModel, seed: &Motion, goals: &[Goal], params: WalkPara
         return Err(candle_core::Error::Msg(format!("the seed motion has {} frames; WalkNet needs {k}", seed.len())));
     }
     let mut m = seed.clone();
+    let start = seed.root[seed.len() - 1];
     let mut reached = 0;
     let mut on_goal = 0;
     // Weighted sums of the forecasts of each coming frame, and their total weights.
@@ -178,14 +199,40 @@ pub fn follow(model: &WalkModel, seed: &Motion, goals: &[Goal], params: WalkPara
     // Nearest distance to the final goal so far, and the walk's length then.
     let mut closest = (f32::MAX, 0);
     let stride = params.stride.clamp(1, k);
+    // What the network reads: the last frames of `m`, or, after a stall, real walking; and
+    // the fade from the stalled frames into what the network makes of it.
+    let mut feed = m.clone();
+    let mut since_refresh = 0usize;
+    let mut refreshed = false;
+    let mut carry: Option<super::continuity::Carry> = None;
     'walk: while reached < goals.len() {
+        if params.pace_floor > 0.0 && m.len() > 31 && since_refresh >= 60 {
+            let n = m.len();
+            let here = m.root[n - 1];
+            let pace = here.with_y(0.0).distance(m.root[n - 31].with_y(0.0)) * m.fps / 30.0;
+            let to_end = here.with_y(0.0).distance(goals[goals.len() - 1].position.with_y(0.0));
+            if pace < params.pace_floor && to_end > REFRESH_CLEAR_OF_END {
+                let heading = (m.rotations[n - 1][0] * glam::Vec3::Z).with_y(0.0).normalize_or(glam::Vec3::Z);
+                feed = place_seed(&seed_walk(), here, heading);
+                since_refresh = 0;
+                refreshed = true;
+                carry = None;
+            }
+        }
         let g = &goals[reached];
         // The walk ends at the last goal, but WalkNet aims a little past it: it walks through
         // a goal well and has never learned to arrive at one (its goals are ahead of it).
-        let aim = if reached + 1 == goals.len() { Goal { position: g.position + g.tangent.with_y(0.0).normalize_or_zero() * FINAL_LOOKAHEAD, tangent: g.tangent } } else { g.clone() };
+        let aim = if params.lookahead > 0.0 {
+            let from = if reached == 0 { start } else { goals[reached - 1].position };
+            super::pursuit::aim(m.root[m.len() - 1], from, goals, reached, params.lookahead, FINAL_LOOKAHEAD)
+        } else if reached + 1 == goals.len() {
+            Goal { position: g.position + g.tangent.with_y(0.0).normalize_or_zero() * FINAL_LOOKAHEAD, tangent: g.tangent }
+        } else {
+            g.clone()
+        };
         let aim = steer(&m, aim);
         // Only the forecast frames that carry weight: all K when blending, else the stride.
-        let forecast = model.forecast(&m, &aim, if params.blend > 0.0 { k } else { stride })?;
+        let forecast = model.forecast(&feed, &aim, if params.blend > 0.0 { k } else { stride })?;
         for (h, f) in forecast.iter().enumerate() {
             let w = if params.blend > 0.0 { (-(h as f32) / params.blend).exp() } else if h < stride { 1.0 } else { 0.0 };
             for j in 0..FEATURES {
@@ -200,7 +247,22 @@ pub fn follow(model: &WalkModel, seed: &Motion, goals: &[Goal], params: WalkPara
             weights.remove(0);
             weights.push(0.0);
             let (root, rot) = decode_frame(&mean);
+            feed.push(root, rot);
+            let (mut root, mut rot) = (root, rot);
+            if std::mem::take(&mut refreshed) {
+                carry = super::continuity::Carry::new(&m, (root, &rot));
+            }
+            if let Some(c) = carry.as_mut()
+                && !c.correct(&mut root, &mut rot)
+            {
+                carry = None;
+            }
             m.push(root, rot);
+            if feed.len() > 4 * k {
+                feed.root.drain(..2 * k);
+                feed.rotations.drain(..2 * k);
+            }
+            since_refresh += 1;
             on_goal += 1;
             let distance = root.with_y(0.0).distance(goals[reached].position.with_y(0.0));
             if reached + 1 == goals.len() {

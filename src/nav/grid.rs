@@ -14,11 +14,14 @@ pub struct NavConfig {
     pub body_radius: f32,
     /// Distance between goals sampled along a path (the engine walks goal to goal).
     pub goal_spacing: f32,
+    /// The clearance a path keeps where there is room for it: a walker's hands swing out past
+    /// its shoulders, and it rounds corners. Narrow passages still pass at `body_radius`.
+    pub comfort_clearance: f32,
 }
 
 impl Default for NavConfig {
     fn default() -> Self {
-        NavConfig { cell: 0.05, body_radius: 0.22, goal_spacing: 1.0 }
+        NavConfig { cell: 0.05, body_radius: 0.22, goal_spacing: 1.0, comfort_clearance: 0.45 }
     }
 }
 
@@ -137,7 +140,12 @@ impl Grid {
 
     /// Lower bound of the distance from `p` to blocking geometry.
     pub fn clearance_at(&self, p: Vec3) -> f32 {
-        self.index(self.cell_of(p)).map_or(0.0, |i| self.clearance[i] - self.config.cell * std::f32::consts::SQRT_2)
+        self.clearance_of(self.cell_of(p))
+    }
+
+    /// Lower bound of the distance from any point of cell `c` to blocking geometry.
+    pub fn clearance_of(&self, c: Cell) -> f32 {
+        self.index(c).map_or(0.0, |i| self.clearance[i] - self.config.cell * std::f32::consts::SQRT_2)
     }
 
     /// The object blocking the cell nearest to `p` within `radius`, if any.

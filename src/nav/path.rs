@@ -21,12 +21,23 @@ pub struct Route {
 
 /// Whether a straight walk from `a` to `b` stays on walkable cells.
 pub fn line_of_sight(grid: &Grid, a: Vec3, b: Vec3) -> bool {
+    keeps_clearance(grid, a, b, 0.0)
+}
+
+/// Whether a straight walk from `a` to `b` stays on walkable cells at least `clearance` from
+/// blocking geometry.
+fn keeps_clearance(grid: &Grid, a: Vec3, b: Vec3, clearance: f32) -> bool {
     let steps = ((b - a).length() / (grid.config.cell * 0.25)).ceil().max(1.0) as usize;
-    (0..=steps).all(|s| grid.is_free(grid.cell_of(a.lerp(b, s as f32 / steps as f32))))
+    (0..=steps).all(|s| {
+        let c = grid.cell_of(a.lerp(b, s as f32 / steps as f32));
+        grid.is_free(c) && grid.clearance_of(c) >= clearance - 1e-4
+    })
 }
 
 /// String pulling: keep a corner only where the straight line to the next point would leave
-/// walkable space. The exact `from` and `to` are kept when they are visible from the path.
+/// walkable space, or come closer to furniture than the comfortable clearance (or than the
+/// cells it replaces came, where they had less). The exact `from` and `to` are kept when they
+/// are visible from the path.
 pub fn smooth(grid: &Grid, cells: &[Cell], from: Vec3, to: Vec3) -> Vec<Vec3> {
     let mut raw: Vec<Vec3> = cells.iter().map(|c| grid.center(*c)).collect();
     if raw.is_empty() {
@@ -39,13 +50,18 @@ pub fn smooth(grid: &Grid, cells: &[Cell], from: Vec3, to: Vec3) -> Vec<Vec3> {
     if grid.is_free(grid.cell_of(to)) && line_of_sight(grid, raw[last], to) {
         raw[last] = to;
     }
+    // What each point of the grid path keeps, up to the comfortable clearance.
+    let kept: Vec<f32> = raw.iter().map(|p| grid.clearance_at(*p).min(grid.config.comfort_clearance)).collect();
     let mut out = vec![raw[0]];
     let mut anchor = 0;
+    let mut need = kept[0];
     let mut k = 1;
     while k < raw.len() {
-        if !line_of_sight(grid, raw[anchor], raw[k]) {
+        need = need.min(kept[k]);
+        if !keeps_clearance(grid, raw[anchor], raw[k], need) {
             anchor = k - 1;
             out.push(raw[anchor]);
+            need = kept[anchor].min(kept[k]);
         }
         k += 1;
     }

@@ -8,6 +8,21 @@ use glam::{Vec2, Vec3};
 const STRAIGHT: u32 = 100;
 const DIAGONAL: u32 = 141;
 
+/// Extra cost of a step through a cell with no clearance to spare, as a multiple of its length.
+/// A path then keeps to the middle of a passage and away from furniture where it can, at up
+/// to this factor of detour per metre of closeness avoided.
+const CRAMPED_COST: f32 = 2.0;
+
+/// How far a cell falls short of the comfortable clearance: 0 with room to spare, 1 at the
+/// body's radius.
+fn cramped(grid: &Grid, c: Cell) -> f32 {
+    let (comfort, least) = (grid.config.comfort_clearance, grid.config.body_radius);
+    if comfort <= least {
+        return 0.0;
+    }
+    ((comfort - grid.clearance_of(c)) / (comfort - least)).clamp(0.0, 1.0)
+}
+
 #[derive(Clone, Debug)]
 pub enum Destination {
     Point(Vec3),
@@ -124,14 +139,15 @@ fn neighbours(grid: &Grid, c: Cell) -> impl Iterator<Item = (Cell, u32)> + '_ {
         if !grid.is_free(n) {
             return None;
         }
-        if di != 0 && dj != 0 {
+        let step = if di != 0 && dj != 0 {
             // No corner cutting between two blocked cells.
             if !grid.is_free((c.0 + di, c.1)) || !grid.is_free((c.0, c.1 + dj)) {
                 return None;
             }
-            Some((n, DIAGONAL))
+            DIAGONAL
         } else {
-            Some((n, STRAIGHT))
-        }
+            STRAIGHT
+        };
+        Some((n, step + (step as f32 * CRAMPED_COST * cramped(grid, n)) as u32))
     })
 }

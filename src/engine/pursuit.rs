@@ -1,0 +1,75 @@
+//! Where WalkNet is aimed: a point a fixed distance ahead of the body along its goals (pure
+//! pursuit), not the next goal itself.
+//!
+//! The distance to the goal is WalkNet's pace command. In training the goal is 10–60 frames
+//! ahead of the window at the clip's own pace, so a goal 0.5–1 m away (the next of goals 1 m
+//! apart, switched at 0.5 m) is as likely a slow walk's as a brisk one's; a walk that slowed
+//! down once read it as slow and stayed slow (16.7 m took 28 s, 0.2 m/s for 15 s of it). A
+//! goal kept `lookahead` ahead is a brisk walk's goal only: at 1.5 m, 10–60 frames ahead
+//! means 0.75–4.5 m/s.
+
+use crate::nav::Goal;
+use glam::Vec3;
+
+/// The point `lookahead` metres along the polyline `from → goals[next] → goals[next + 1] → …`
+/// past the body's projection on its first segment, with the goals' tangents interpolated,
+/// and no further than `end_extension` past the last goal (along its tangent).
+pub fn aim(body: Vec3, from: Vec3, goals: &[Goal], next: usize, lookahead: f32, end_extension: f32) -> Goal {
+    let last = goals.len() - 1;
+    let flat = |v: Vec3| v.with_y(0.0);
+    // The polyline's vertices and tangents, the extension past the last goal included.
+    let mut points = vec![(flat(from), goals[next].tangent)];
+    points.extend(goals[next..].iter().map(|g| (flat(g.position), g.tangent)));
+    let end = &goals[last];
+    points.push((flat(end.position) + flat(end.tangent).normalize_or_zero() * end_extension, end.tangent));
+    // Progress along the first segment: the body's projection on it.
+    let (a, b) = (points[0].0, points[1].0);
+    let ab = b - a;
+    let along = if ab.length_squared() > 1e-8 { (flat(body) - a).dot(ab) / ab.length() } else { 0.0 };
+    let mut left = along.max(0.0) + lookahead;
+    for w in points.windows(2) {
+        let ((p, tp), (q, tq)) = (w[0], w[1]);
+        let l = p.distance(q);
+        if left <= l && l > 1e-6 {
+            let t = left / l;
+            return Goal { position: p.lerp(q, t).with_y(end.position.y), tangent: flat(tp.lerp(tq, t)).normalize_or(flat(tq)) };
+        }
+        left -= l;
+    }
+    let (p, t) = *points.last().expect("at least two points");
+    Goal { position: p.with_y(end.position.y), tangent: t }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn goal(x: f32, z: f32, tx: f32, tz: f32) -> Goal {
+        Goal { position: Vec3::new(x, 0.0, z), tangent: Vec3::new(tx, 0.0, tz).normalize() }
+    }
+
+    #[test]
+    fn the_aim_is_the_lookahead_past_the_body_along_a_straight_path() {
+        let goals: Vec<Goal> = (1..=5).map(|i| goal(0.0, i as f32, 0.0, 1.0)).collect();
+        let g = aim(Vec3::new(0.2, 0.0, 1.3), Vec3::new(0.0, 0.0, 1.0), &goals, 1, 1.5, 1.0);
+        assert!(g.position.distance(Vec3::new(0.0, 0.0, 2.8)) < 1e-5, "{:?}", g.position);
+        assert!(g.tangent.distance(Vec3::Z) < 1e-5);
+    }
+
+    #[test]
+    fn round_a_corner_the_aim_follows_the_path_and_turns_its_tangent() {
+        // Along +Z to (0, 2), then along +X.
+        let goals = vec![goal(0.0, 1.0, 0.0, 1.0), goal(0.0, 2.0, 1.0, 1.0), goal(1.0, 2.0, 1.0, 0.0), goal(2.0, 2.0, 1.0, 0.0)];
+        let g = aim(Vec3::new(0.0, 0.0, 1.5), Vec3::new(0.0, 0.0, 1.0), &goals, 1, 1.0, 1.0);
+        assert!(g.position.distance(Vec3::new(0.5, 0.0, 2.0)) < 1e-5, "{:?}", g.position);
+        let diagonal = Vec3::new(1.0, 0.0, 0.5).normalize();
+        assert!(g.tangent.angle_between(diagonal) < 0.2, "between the corner's and the next goal's tangents");
+    }
+
+    #[test]
+    fn near_the_end_the_aim_stops_at_the_extension_past_the_last_goal() {
+        let goals = vec![goal(0.0, 1.0, 0.0, 1.0), goal(0.0, 2.0, 0.0, 1.0)];
+        let g = aim(Vec3::new(0.0, 0.0, 1.8), Vec3::new(0.0, 0.0, 1.0), &goals, 1, 1.5, 0.5);
+        assert!(g.position.distance(Vec3::new(0.0, 0.0, 2.5)) < 1e-5, "{:?}", g.position);
+    }
+}
