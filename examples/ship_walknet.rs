@@ -1,7 +1,7 @@
 //! Ship a WalkNet checkpoint (developers): writes `assets/models/walknet.safetensors` (the
 //! network and its normalization statistics) and the card `assets/models/walknet.ron`.
 //! `cargo run --release --example ship_walknet -- CHECKPOINT_DIR [METRICS.ron]`, where the
-//! metrics file is what `walk_metrics --card FILE` wrote.
+//! metrics file is a RON map of name to text, written from the output of `walk_metrics`.
 use choreo::engine::walk::ModelCard;
 use std::collections::BTreeMap;
 use std::path::Path;

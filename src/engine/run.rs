@@ -294,11 +294,13 @@ pub fn run_reporting(plan: &Plan, models: &Models, params: EngineParams, mut pro
             }
         }
     }
-    // A script that ends walking ends standing.
-    if !standing && plan.steps.iter().any(|s| !matches!(s, Step::Walk(_)))
-        && let Some(trans) = models.trans.as_ref()
-    {
-        let (r, q) = standing_pose(&all, floor)?;
+    // A script that ends walking ends standing: where its last walk was going, facing the way
+    // the plan says (WalkNet's walk ends at its closest approach to the goal, up to ~15 cm off).
+    if !standing && let Some(trans) = models.trans.as_ref() {
+        let (r, q) = match plan.steps.last() {
+            Some(Step::Walk(w)) => standing_pose_at(Vec3::from_array(w.to), Vec3::from_array(w.facing), floor)?,
+            _ => standing_pose(&all, floor)?,
+        };
         let t = trans.transition(&all, r, &q)?;
         let from = all.len();
         append(&mut all, t);
