@@ -82,7 +82,12 @@ fn scene_walks(model: &WalkModel, name: &str, scene: &Scene, paths: usize, rng: 
             let prev = &goals[goals.len().saturating_sub(2)];
             let skel = choreo::body::Skeleton::get();
             let mut hits = std::collections::BTreeMap::<(usize, String), usize>::new();
-            for p in m.positions(skel) {
+            let mut frames_in = Vec::new();
+            let n = m.len();
+            for (f, p) in m.positions(skel).iter().enumerate() {
+                if p.iter().any(|q| grid.is_inside(*q)) {
+                    frames_in.push(n - f);
+                }
                 for (j, q) in p.iter().enumerate() {
                     if grid.is_inside(*q) {
                         if let Some(i) = grid.index(grid.cell_of(*q)) {
@@ -92,7 +97,7 @@ fn scene_walks(model: &WalkModel, name: &str, scene: &Scene, paths: usize, rng: 
                     }
                 }
             }
-            println!("    joints in blocked cells: {hits:?}");
+            println!("    joints in blocked cells: {hits:?}; frames before the end: {frames_in:?}; start {:.2} m and end {:.2} m from furniture; {} frames", grid.clearance_at(a), grid.clearance_at(w.end), m.len());
             let pace: Vec<String> = m.root.chunks(30).collect::<Vec<_>>().windows(2).map(|w| format!("{:.2}", w[0][0].with_y(0.0).distance(w[1][0].with_y(0.0)))).collect();
             println!("    pace per second: {}", pace.join(" "));
             let corners: Vec<String> = w.route.points.iter().map(|p| format!("({:.2},{:.2})", p.x, p.z)).collect();
