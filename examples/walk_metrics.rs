@@ -76,7 +76,7 @@ fn scene_walks(model: &WalkModel, name: &str, scene: &Scene, paths: usize, rng: 
         let goals = &w.route.goals;
         let (m, reached) = walk(model, a, goals, scene.floor_height);
         let metrics = evaluate(&m, scene.floor_height, Some(&w.route.points), Some(w.end), Some(&grid));
-        println!("  {name} path {}: {:.1} m in {:.1} s, {} goals, reached {reached}/{}", rows.len() + 1, w.route.length, m.duration(), goals.len(), goals.len());
+        println!("  {name} path {}: {:.1} m in {:.1} s, {} goals, reached {reached}/{}, final error {:.3} m", rows.len() + 1, w.route.length, m.duration(), goals.len(), goals.len(), metrics.final_goal_error.unwrap_or(f32::NAN));
         if std::env::var("DEBUG").is_ok() {
             let last = goals.last().unwrap();
             let prev = &goals[goals.len().saturating_sub(2)];
