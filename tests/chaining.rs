@@ -5,8 +5,8 @@
 //! writes USD that validates. Without TransNet weights actions are refused (tests/cli.rs).
 //!
 //! A walk after an action starts from a second of real walking (the transition out ends in its
-//! first frame), so WalkNet walks on at its pace even after an untrained transition; a short
-//! walk from a standstill is a TransNet step instead.
+//! first frame), so WalkNet walks on at its pace even after an untrained transition, and so
+//! does a walk after a wait; a short walk from a standstill is a TransNet step instead.
 
 mod usd;
 use choreo::engine::run::{run, EngineParams, Models, PhaseKind};
@@ -88,6 +88,31 @@ fn after_an_action_walknet_walks_on_at_its_pace_and_a_short_walk_is_a_step() {
     assert_eq!(phase(short.line).kind, PhaseKind::Step);
     let end = p.motion.root.last().unwrap().with_y(0.0);
     assert!(end.distance(Vec3::from_array(short.to).with_y(0.0)) < 0.05, "ends where the short walk ends: {end}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn after_a_wait_a_long_walk_starts_walking_and_a_script_ends_standing_at_its_goal() {
+    // Wait at the start, then 11 m across the house: from a standstill, as after an action,
+    // a transition into real walking comes first, and WalkNet walks on from it.
+    let script = "walk_to wardrobe\nwait 1s\nwalk_to fridge\n";
+    let plan = compile_source("wait.choreo", script.into(), None, &Options::default()).plan.expect("compiles");
+    let dir = std::env::temp_dir().join(format!("choreo-chain-wait-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    tiny_transnet(&dir);
+    let models = Models { walk: WalkModel::shipped().unwrap(), trans: Some(TransModel::load(&dir).unwrap()) };
+    let p = run(&plan, &models, EngineParams::default()).unwrap();
+    let Some(Step::Walk(long)) = plan.steps.last() else { panic!("the script ends walking") };
+    assert!(long.length > 8.0, "{} m", long.length);
+    let kinds: Vec<PhaseKind> = p.phases.iter().filter(|ph| ph.line == long.line).map(|ph| ph.kind).collect();
+    assert_eq!(&kinds[..2], &[PhaseKind::Out, PhaseKind::Walk], "{kinds:?}");
+    let walking = p.phases.iter().find(|ph| ph.line == long.line && ph.kind == PhaseKind::Walk).unwrap().frames.clone();
+    let covered = p.motion.root[walking.start].with_y(0.0).distance(p.motion.root[walking.end - 1].with_y(0.0));
+    let speed = covered / (walking.len() as f32 / 30.0);
+    assert!(speed > 0.9, "{covered:.1} m in {} frames ({speed:.2} m/s)", walking.len());
+    // The script ends standing where its last walk was going.
+    let end = p.motion.root.last().unwrap().with_y(0.0);
+    assert!(end.distance(Vec3::from_array(long.to).with_y(0.0)) < 0.05, "ends {end}, the walk went to {:?}", long.to);
     let _ = std::fs::remove_dir_all(&dir);
 }
 

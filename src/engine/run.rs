@@ -42,7 +42,7 @@ pub enum PhaseKind {
     /// TransNet into an action's anchor (its infilled frames, then the anchor frame).
     Into,
     Hold,
-    /// TransNet out of a hold: into walking, or into a standing pose.
+    /// TransNet out of a hold or a standstill: into walking, or into a standing pose.
     Out,
     Wait,
     /// A walk too short for WalkNet, from a standstill: TransNet into a standing pose at its end.
@@ -123,6 +123,22 @@ fn along_path(w: &crate::plan::Walk, distance: f32, fallback: Vec3) -> (Vec3, Ve
     let end = *points.last().expect("at least one point");
     let dir = points.windows(2).rev().map(|s| (s[1] - s[0]).with_y(0.0)).find(|d| d.length() > 1e-6).map_or(fallback, |d| d.normalize());
     (end, dir)
+}
+
+/// How a walk starts from a pose that is not walking: a transition into the first frame of a
+/// second of real walking placed `WALK_OUT` along the path, then that second.
+struct WalkStart {
+    transition: Motion,
+    walking: Motion,
+}
+
+fn start_walking(all: &Motion, trans: &TransModel, walking: &Motion, w: &crate::plan::Walk, facing: Vec3) -> Result<WalkStart, EngineError> {
+    // WalkNet goes on from a window of the data's walking, at its pace.
+    let (at, along) = along_path(w, WALK_OUT.min(0.5 * w.length), facing);
+    let stride = walking.root[walking.len() - 1].with_y(0.0).distance(walking.root[0].with_y(0.0));
+    let placed = place_seed(walking, at + along * stride, along);
+    let transition = trans.transition(all, placed.root[0], &placed.rotations[0])?;
+    Ok(WalkStart { transition, walking: Motion { fps: placed.fps, root: placed.root[1..].to_vec(), rotations: placed.rotations[1..].to_vec() } })
 }
 
 /// A pose in the scene: pelvis position and local rotations.
@@ -214,6 +230,27 @@ pub fn run_reporting(plan: &Plan, models: &Models, params: EngineParams, mut pro
                 segments.push(Segment { line: w.line, frames: begin - k..all.len() - k });
                 standing = true;
             }
+            Step::Walk(w) if !moving && models.trans.is_some() => {
+                // From a standstill (a wait, the end of a pose): start as a walk after an
+                // action does. WalkNet handed still frames does not walk off from them.
+                let trans = models.trans.as_ref().expect("matched");
+                let facing = (all.rotations[all.len() - 1][0] * Vec3::Z).with_y(0.0).normalize_or(Vec3::Z);
+                let walk = start_walking(&all, trans, &walking, w, facing)?;
+                append(&mut all, walk.transition);
+                mark(&mut phases, w.line, PhaseKind::Out, begin, all.len());
+                let walking_from = all.len();
+                append(&mut all, walk.walking);
+                let goals = walking_goals(w);
+                let (m, reached) = follow(&models.walk, &all, &goals, params.walk)?;
+                append(&mut all, m);
+                mark(&mut phases, w.line, PhaseKind::Walk, walking_from, all.len());
+                segments.push(Segment { line: w.line, frames: begin - k..all.len() - k });
+                if reached < goals.len() {
+                    return Err(EngineError::Stuck { line: w.line, goal: reached + 1, goals: goals.len() });
+                }
+                standing = false;
+                moving = true;
+            }
             Step::Walk(w) => {
                 let goals = walking_goals(w);
                 let (m, reached) = follow(&models.walk, &all, &goals, params.walk)?;
@@ -246,16 +283,11 @@ pub fn run_reporting(plan: &Plan, models: &Models, params: EngineParams, mut pro
                     // A short walk from here steps there itself (`SHORT_WALK`).
                     Some(Step::Walk(next)) if next.length < SHORT_WALK => standing = false,
                     Some(Step::Walk(next)) => {
-                        // Into the first frame of a second of real walking, then that second:
-                        // WalkNet goes on from a window of the data's walking, at its pace.
-                        let (at, along) = along_path(next, WALK_OUT.min(0.5 * next.length), Vec3::from_array(a.facing));
-                        let stride = walking.root[walking.len() - 1].with_y(0.0).distance(walking.root[0].with_y(0.0));
-                        let placed = place_seed(&walking, at + along * stride, along);
-                        let out = trans.transition(&all, placed.root[0], &placed.rotations[0])?;
-                        append(&mut all, out);
+                        let walk = start_walking(&all, trans, &walking, next, Vec3::from_array(a.facing))?;
+                        append(&mut all, walk.transition);
                         mark(&mut phases, a.line, PhaseKind::Out, out_from, all.len());
                         walk_in = Some(all.len());
-                        append(&mut all, Motion { fps: placed.fps, root: placed.root[1..].to_vec(), rotations: placed.rotations[1..].to_vec() });
+                        append(&mut all, walk.walking);
                         standing = false;
                         moving = true;
                     }

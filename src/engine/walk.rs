@@ -148,6 +148,9 @@ impl WalkModel {
 /// A goal the body has walked past counts as reached within this distance (metres).
 const PASSED_RADIUS: f32 = 1.0;
 
+/// Goals this close behind the seed's last frame (along their tangents) count as walked.
+const START_PASSED_RADIUS: f32 = 2.5;
+
 /// How close the walk must come to its last goal to end there (metres).
 const FINAL_REACH: f32 = 0.5;
 
@@ -191,7 +194,18 @@ pub fn follow(model: &WalkModel, seed: &Motion, goals: &[Goal], params: WalkPara
     }
     let mut m = seed.clone();
     let start = seed.root[seed.len() - 1];
+    // Goals the seed has already walked past (a walk that begins with real walking placed
+    // along its path): aimed at, they would turn the body round.
     let mut reached = 0;
+    while reached + 1 < goals.len() {
+        let g = &goals[reached];
+        let behind = (start - g.position).with_y(0.0);
+        if behind.dot(g.tangent) > 0.0 && behind.length() < START_PASSED_RADIUS {
+            reached += 1;
+        } else {
+            break;
+        }
+    }
     let mut on_goal = 0;
     // Weighted sums of the forecasts of each coming frame, and their total weights.
     let mut sums = vec![[0.0f32; FEATURES]; k];
