@@ -88,6 +88,14 @@ struct EngineArgs {
     /// Blend of WalkNet's overlapping forecasts, in frames (0: keep each call's first frame).
     #[arg(long, default_value_t = crate::engine::walk::WalkParams::default().blend)]
     blend: f32,
+    /// Metres ahead along the path at which WalkNet is aimed: its pace (1 m walks at about
+    /// 1.2 m/s, 1.5 m at 1.4; 0 aims at the next goal itself).
+    #[arg(long, default_value_t = crate::engine::walk::WalkParams::default().lookahead)]
+    lookahead: f32,
+    /// Slowest pace (m/s over a second) a walk may fall to before it starts again from real
+    /// walking (0: never).
+    #[arg(long, default_value_t = crate::engine::walk::WalkParams::default().pace_floor)]
+    pace_floor: f32,
     /// TransNet weights: a `choreo train transnet` checkpoint folder (default: the shipped assets/models/transnet.safetensors).
     #[arg(long)]
     transnet: Option<PathBuf>,
@@ -97,7 +105,7 @@ impl EngineArgs {
     fn params(&self) -> crate::engine::run::EngineParams {
         let d = crate::engine::run::EngineParams::default();
         crate::engine::run::EngineParams {
-            walk: crate::engine::walk::WalkParams { switch_radius: self.switch_radius, blend: self.blend, ..d.walk },
+            walk: crate::engine::walk::WalkParams { switch_radius: self.switch_radius, blend: self.blend, lookahead: self.lookahead, pace_floor: self.pace_floor, ..d.walk },
             smoothing: self.smoothing,
             foot_lock: if self.no_foot_lock { None } else { d.foot_lock },
         }
