@@ -34,7 +34,7 @@ fn params() -> WalkParams {
 /// Walk `goals` from a seed placed at `start` facing the first goal, then the engine's passes:
 /// smoothing (σ `SMOOTH` frames, default the engine's) and the contact pass (`LOCK=0`: off).
 fn walk(model: &WalkModel, start: Vec3, goals: &[Goal], floor: f32) -> (Motion, usize) {
-    let seed = place_seed(&choreo::engine::run::seed_walk(), start, goals[0].tangent);
+    let seed = place_seed(&choreo::engine::walk::seed_walk(), start, goals[0].tangent);
     let (m, reached) = follow(model, &seed, goals, params()).expect("the network runs");
     let sigma = std::env::var("SMOOTH").ok().and_then(|v| v.parse().ok()).unwrap_or(choreo::engine::run::DEFAULT_SMOOTHING);
     // As the engine does: smoothed with the seed in front.

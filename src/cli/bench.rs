@@ -29,7 +29,7 @@ pub fn walknet(checkpoint: Option<&Path>, size: Option<&str>, seconds: f32) -> E
     // A straight walk of goals 1 m apart, long enough for `seconds` at a brisk pace; an
     // untrained model stalls at its first goal after `max_frames_per_goal` frames, which
     // times the same.
-    let seed = place_seed(&crate::engine::run::seed_walk(), Vec3::ZERO, Vec3::Z);
+    let seed = place_seed(&crate::engine::walk::seed_walk(), Vec3::ZERO, Vec3::Z);
     let goals: Vec<Goal> = (1..=(seconds * 1.5).ceil().max(1.0) as usize).map(|i| Goal { position: Vec3::new(0.0, 0.0, i as f32), tangent: Vec3::Z }).collect();
     let params = crate::engine::run::EngineParams::default();
     let mut runs = Vec::new();

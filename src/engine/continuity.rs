@@ -67,8 +67,7 @@ pub fn join(before: &Motion, infilled: &mut Motion, target: (Vec3, &[Quat; JOINT
     // The frames before are real motion (mocap, a hold, walking already smoothed): their last
     // step is their velocity. The network's frames carry frame-to-frame noise, so theirs is
     // measured over several frames.
-    let expected_first = extrapolate((before.root[b - 2], &before.rotations[b - 2]), (before.root[b - 1], &before.rotations[b - 1]), 1);
-    let start = difference((infilled.root[0], &infilled.rotations[0]), (expected_first.0, &expected_first.1));
+    let start = carry_on(before, (infilled.root[0], &infilled.rotations[0]));
     let k = VELOCITY_FRAMES.min(n - 1);
     let expected_target = extrapolate((infilled.root[n - 1 - k], &infilled.rotations[n - 1 - k]), (infilled.root[n - 1], &infilled.rotations[n - 1]), k);
     let end = difference((expected_target.0, &expected_target.1), target);
@@ -82,6 +81,14 @@ pub fn join(before: &Motion, infilled: &mut Motion, target: (Vec3, &[Quat; JOINT
     }
 }
 
+/// The correction that turns `first` into the frame that carries on the last step of
+/// `before` (two frames or more): real motion, whose last step is its velocity.
+fn carry_on(before: &Motion, first: (Vec3, &[Quat; JOINTS])) -> (Vec3, [Quat; JOINTS]) {
+    let b = before.len();
+    let expected = extrapolate((before.root[b - 2], &before.rotations[b - 2]), (before.root[b - 1], &before.rotations[b - 1]), 1);
+    difference(first, (expected.0, &expected.1))
+}
+
 /// The start of [`join`] for frames that come one at a time: the correction that carries
 /// `before`'s motion on into the first new frame, faded out over the next `FADE_FRAMES`.
 pub struct Carry {
@@ -92,12 +99,7 @@ pub struct Carry {
 impl Carry {
     /// For a new stretch of frames starting with `first` after `before` (two frames or more).
     pub fn new(before: &Motion, first: (Vec3, &[Quat; JOINTS])) -> Option<Carry> {
-        let b = before.len();
-        if b < 2 {
-            return None;
-        }
-        let expected = extrapolate((before.root[b - 2], &before.rotations[b - 2]), (before.root[b - 1], &before.rotations[b - 1]), 1);
-        Some(Carry { by: difference(first, (expected.0, &expected.1)), frame: 0 })
+        (before.len() >= 2).then(|| Carry { by: carry_on(before, first), frame: 0 })
     }
 
     /// Corrects the next new frame; false once the correction has faded out.

@@ -17,27 +17,28 @@ use glam::Vec3;
 pub fn aim(body: Vec3, from: Vec3, goals: &[Goal], next: usize, lookahead: f32, end_extension: f32) -> Goal {
     let last = goals.len() - 1;
     let flat = |v: Vec3| v.with_y(0.0);
-    // The polyline's vertices and tangents, the extension past the last goal included.
-    let mut points = vec![(flat(from), goals[next].tangent)];
-    points.extend(goals[next..].iter().map(|g| (flat(g.position), g.tangent)));
     let end = &goals[last];
-    points.push((flat(end.position) + flat(end.tangent).normalize_or_zero() * end_extension, end.tangent));
+    // The polyline's vertices and tangents, the extension past the last goal included, walked
+    // lazily: the aim is within a few goals, and this runs once per generated frame.
+    let mut points = std::iter::once((flat(from), goals[next].tangent))
+        .chain(goals[next..].iter().map(|g| (flat(g.position), g.tangent)))
+        .chain(std::iter::once((flat(end.position) + flat(end.tangent).normalize_or_zero() * end_extension, end.tangent)));
+    let mut p = points.next().expect("from");
     // Progress along the first segment: the body's projection on it.
-    let (a, b) = (points[0].0, points[1].0);
-    let ab = b - a;
-    let along = if ab.length_squared() > 1e-8 { (flat(body) - a).dot(ab) / ab.length() } else { 0.0 };
+    let ab = flat(goals[next].position) - p.0;
+    let along = if ab.length_squared() > 1e-8 { (flat(body) - p.0).dot(ab) / ab.length() } else { 0.0 };
     let mut left = along.max(0.0) + lookahead;
-    for w in points.windows(2) {
-        let ((p, tp), (q, tq)) = (w[0], w[1]);
-        let l = p.distance(q);
+    for q in points {
+        let ((pp, tp), (qp, tq)) = (p, q);
+        let l = pp.distance(qp);
         if left <= l && l > 1e-6 {
             let t = left / l;
-            return Goal { position: p.lerp(q, t).with_y(end.position.y), tangent: flat(tp.lerp(tq, t)).normalize_or(flat(tq)) };
+            return Goal { position: pp.lerp(qp, t).with_y(end.position.y), tangent: flat(tp.lerp(tq, t)).normalize_or(flat(tq)) };
         }
         left -= l;
+        p = q;
     }
-    let (p, t) = *points.last().expect("at least two points");
-    Goal { position: p.with_y(end.position.y), tangent: t }
+    Goal { position: p.0.with_y(end.position.y), tangent: p.1 }
 }
 
 #[cfg(test)]

@@ -7,7 +7,7 @@
 
 use super::contact::{lock_feet_holding, FootLock};
 use super::transition::TransModel;
-use super::walk::{follow, place_seed, WalkModel, WalkParams};
+use super::walk::{follow, place_seed, seed_walk, WalkModel, WalkParams};
 use crate::motion::Motion;
 use crate::nav::Goal;
 use crate::plan::{Plan, Step};
@@ -26,7 +26,6 @@ pub enum EngineError {
     Net(#[from] candle_core::Error),
 }
 
-pub use super::walk::seed_walk;
 
 /// The motion of a plan, and which frames animate which statement.
 pub struct Performance {
@@ -230,32 +229,22 @@ pub fn run_reporting(plan: &Plan, models: &Models, params: EngineParams, mut pro
                 segments.push(Segment { line: w.line, frames: begin - k..all.len() - k });
                 standing = true;
             }
-            Step::Walk(w) if !moving && models.trans.is_some() => {
-                // From a standstill (a wait, the end of a pose): start as a walk after an
-                // action does. WalkNet handed still frames does not walk off from them.
-                let trans = models.trans.as_ref().expect("matched");
-                let facing = (all.rotations[all.len() - 1][0] * Vec3::Z).with_y(0.0).normalize_or(Vec3::Z);
-                let walk = start_walking(&all, trans, &walking, w, facing)?;
-                append(&mut all, walk.transition);
-                mark(&mut phases, w.line, PhaseKind::Out, begin, all.len());
-                let walking_from = all.len();
-                append(&mut all, walk.walking);
+            Step::Walk(w) => {
+                // From a standstill (a wait, the end of a pose) a walk starts as a walk after
+                // an action does: WalkNet handed still frames does not walk off from them.
+                let mut walking_from = begin;
+                if !moving && let Some(trans) = models.trans.as_ref() {
+                    let facing = (all.rotations[all.len() - 1][0] * Vec3::Z).with_y(0.0).normalize_or(Vec3::Z);
+                    let walk = start_walking(&all, trans, &walking, w, facing)?;
+                    append(&mut all, walk.transition);
+                    mark(&mut phases, w.line, PhaseKind::Out, begin, all.len());
+                    walking_from = all.len();
+                    append(&mut all, walk.walking);
+                }
                 let goals = walking_goals(w);
                 let (m, reached) = follow(&models.walk, &all, &goals, params.walk)?;
                 append(&mut all, m);
                 mark(&mut phases, w.line, PhaseKind::Walk, walking_from, all.len());
-                segments.push(Segment { line: w.line, frames: begin - k..all.len() - k });
-                if reached < goals.len() {
-                    return Err(EngineError::Stuck { line: w.line, goal: reached + 1, goals: goals.len() });
-                }
-                standing = false;
-                moving = true;
-            }
-            Step::Walk(w) => {
-                let goals = walking_goals(w);
-                let (m, reached) = follow(&models.walk, &all, &goals, params.walk)?;
-                append(&mut all, m);
-                mark(&mut phases, w.line, PhaseKind::Walk, begin, all.len());
                 segments.push(Segment { line: w.line, frames: begin - k..all.len() - k });
                 if reached < goals.len() {
                     return Err(EngineError::Stuck { line: w.line, goal: reached + 1, goals: goals.len() });

@@ -215,7 +215,7 @@ pub fn follow(model: &WalkModel, seed: &Motion, goals: &[Goal], params: WalkPara
     let stride = params.stride.clamp(1, k);
     // What the network reads: the last frames of `m`, or, after a stall, real walking; and
     // the fade from the stalled frames into what the network makes of it.
-    let mut feed = m.clone();
+    let mut feed = Motion { fps: m.fps, root: m.root[m.len() - k..].to_vec(), rotations: m.rotations[m.len() - k..].to_vec() };
     let mut since_refresh = 0usize;
     let mut refreshed = false;
     let mut carry: Option<super::continuity::Carry> = None;
