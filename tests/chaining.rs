@@ -32,14 +32,21 @@ fn tiny_transnet(dir: &Path) {
     t.checkpoint(dir).unwrap();
 }
 
-#[test]
-fn a_two_action_script_chains_walks_transitions_and_holds() {
-    let plan = compile_source("two.choreo", SCRIPT.into(), None, &Options::default()).plan.expect("compiles");
-    let dir = std::env::temp_dir().join(format!("choreo-chain-lib-{}", std::process::id()));
+/// `script` compiled on the small house and run with the shipped WalkNet and a tiny TransNet.
+fn run_with_tiny_transnet(name: &str, script: &str) -> (choreo::plan::Plan, choreo::engine::run::Performance) {
+    let plan = compile_source(&format!("{name}.choreo"), script.into(), None, &Options::default()).plan.expect("compiles");
+    let dir = std::env::temp_dir().join(format!("choreo-chain-{name}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     tiny_transnet(&dir);
     let models = Models { walk: WalkModel::shipped().unwrap(), trans: Some(TransModel::load(&dir).unwrap()) };
     let p = run(&plan, &models, EngineParams::default()).unwrap();
+    let _ = std::fs::remove_dir_all(&dir);
+    (plan, p)
+}
+
+#[test]
+fn a_two_action_script_chains_walks_transitions_and_holds() {
+    let (plan, p) = run_with_tiny_transnet("lib", SCRIPT);
     // One segment per step, in the plan's order, each after the last.
     assert_eq!(p.segments.len(), plan.steps.len());
     for (s, step) in p.segments.iter().zip(&plan.steps) {
@@ -64,19 +71,13 @@ fn a_two_action_script_chains_walks_transitions_and_holds() {
     for (r, q) in p.motion.root.iter().zip(&p.motion.rotations) {
         assert!(r.is_finite() && q.iter().all(|q| (q.length() - 1.0).abs() < 1e-3));
     }
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
 fn after_an_action_walknet_walks_on_at_its_pace_and_a_short_walk_is_a_step() {
     // The wardrobe, 11 m across the house to the fridge, then a step towards the kitchen table.
     let script = "walk_to wardrobe\ngrab at 1.0m\nwalk_to fridge\ngrab at 1.2m\nwalk_to (6.9, -0.05)\n";
-    let plan = compile_source("walks.choreo", script.into(), None, &Options::default()).plan.expect("compiles");
-    let dir = std::env::temp_dir().join(format!("choreo-chain-walks-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    tiny_transnet(&dir);
-    let models = Models { walk: WalkModel::shipped().unwrap(), trans: Some(TransModel::load(&dir).unwrap()) };
-    let p = run(&plan, &models, EngineParams::default()).unwrap();
+    let (plan, p) = run_with_tiny_transnet("walks", script);
     let walks: Vec<&choreo::plan::Walk> = plan.steps.iter().filter_map(|s| if let Step::Walk(w) = s { Some(w) } else { None }).collect();
     let phase = |line: usize| p.phases.iter().find(|ph| ph.line == line && matches!(ph.kind, PhaseKind::Walk | PhaseKind::Step)).expect("each walk has its frames");
     let long = walks.iter().find(|w| w.length > 8.0).expect("the walk across the house");
@@ -88,7 +89,6 @@ fn after_an_action_walknet_walks_on_at_its_pace_and_a_short_walk_is_a_step() {
     assert_eq!(phase(short.line).kind, PhaseKind::Step);
     let end = p.motion.root.last().unwrap().with_y(0.0);
     assert!(end.distance(Vec3::from_array(short.to).with_y(0.0)) < 0.05, "ends where the short walk ends: {end}");
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -96,12 +96,7 @@ fn after_a_wait_a_long_walk_starts_walking_and_a_script_ends_standing_at_its_goa
     // Wait at the start, then 11 m across the house: from a standstill, as after an action,
     // a transition into real walking comes first, and WalkNet walks on from it.
     let script = "walk_to wardrobe\nwait 1s\nwalk_to fridge\n";
-    let plan = compile_source("wait.choreo", script.into(), None, &Options::default()).plan.expect("compiles");
-    let dir = std::env::temp_dir().join(format!("choreo-chain-wait-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    tiny_transnet(&dir);
-    let models = Models { walk: WalkModel::shipped().unwrap(), trans: Some(TransModel::load(&dir).unwrap()) };
-    let p = run(&plan, &models, EngineParams::default()).unwrap();
+    let (plan, p) = run_with_tiny_transnet("wait", script);
     let Some(Step::Walk(long)) = plan.steps.last() else { panic!("the script ends walking") };
     assert!(long.length > 8.0, "{} m", long.length);
     let kinds: Vec<PhaseKind> = p.phases.iter().filter(|ph| ph.line == long.line).map(|ph| ph.kind).collect();
@@ -113,7 +108,6 @@ fn after_a_wait_a_long_walk_starts_walking_and_a_script_ends_standing_at_its_goa
     // The script ends standing where its last walk was going.
     let end = p.motion.root.last().unwrap().with_y(0.0);
     assert!(end.distance(Vec3::from_array(long.to).with_y(0.0)) < 0.05, "ends {end}, the walk went to {:?}", long.to);
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
