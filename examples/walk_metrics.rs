@@ -28,13 +28,14 @@ impl Rng {
 fn params() -> WalkParams {
     let env = |k: &str| std::env::var(k).ok().and_then(|v| v.parse::<f32>().ok());
     let d = WalkParams::default();
-    WalkParams { switch_radius: env("SWITCH").unwrap_or(d.switch_radius), blend: env("BLEND").unwrap_or(d.blend), stride: env("STRIDE").map_or(d.stride, |s| s as usize), lookahead: env("LOOKAHEAD").unwrap_or(d.lookahead), pace_floor: env("PACE_FLOOR").unwrap_or(d.pace_floor), ..d }
+    WalkParams { switch_radius: env("SWITCH").unwrap_or(d.switch_radius), blend: env("BLEND").unwrap_or(d.blend), stride: env("STRIDE").map_or(d.stride, |s| s as usize), lookahead: env("LOOKAHEAD").unwrap_or(d.lookahead), steer_lookahead: env("STEER").unwrap_or(d.steer_lookahead), pace_floor: env("PACE_FLOOR").unwrap_or(d.pace_floor), ..d }
 }
 
-/// Walk `goals` from a seed placed at `start` facing the first goal, then the engine's passes:
-/// smoothing (σ `SMOOTH` frames, default the engine's) and the contact pass (`LOCK=0`: off).
-fn walk(model: &WalkModel, start: Vec3, goals: &[Goal], floor: f32) -> (Motion, usize) {
-    let seed = place_seed(&choreo::engine::walk::seed_walk(), start, goals[0].tangent);
+/// Walk `goals` from a seed placed at `start` facing along the path's first segment, as the
+/// engine starts a walk, then the engine's passes: smoothing (σ `SMOOTH` frames, default the
+/// engine's) and the contact pass (`LOCK=0`: off).
+fn walk(model: &WalkModel, start: Vec3, facing: Vec3, goals: &[Goal], floor: f32) -> (Motion, usize) {
+    let seed = place_seed(&choreo::engine::walk::seed_walk(), start, facing);
     let (m, reached) = follow(model, &seed, goals, params()).expect("the network runs");
     let sigma = std::env::var("SMOOTH").ok().and_then(|v| v.parse().ok()).unwrap_or(choreo::engine::run::DEFAULT_SMOOTHING);
     // As the engine does: smoothed with the seed in front.
@@ -49,6 +50,20 @@ fn walk(model: &WalkModel, start: Vec3, goals: &[Goal], floor: f32) -> (Motion, 
     } else {
         (m, reached)
     }
+}
+
+/// Horizontal distance from `p` to the polyline `points`.
+fn off(points: &[Vec3], p: Vec3) -> f32 {
+    let p = p.with_y(0.0);
+    points
+        .windows(2)
+        .map(|w| {
+            let (a, b) = (w[0].with_y(0.0), w[1].with_y(0.0));
+            let ab = b - a;
+            let t = if ab.length_squared() > 1e-9 { ((p - a).dot(ab) / ab.length_squared()).clamp(0.0, 1.0) } else { 0.0 };
+            p.distance(a + ab * t)
+        })
+        .fold(f32::MAX, f32::min)
 }
 
 struct Row {
@@ -74,7 +89,8 @@ fn scene_walks(model: &WalkModel, name: &str, scene: &Scene, paths: usize, rng: 
         }
         let Ok(w) = nav::plan_walk(&grid, scene, a, &[], &Destination::Point(b), |_, _| None) else { continue };
         let goals = &w.route.goals;
-        let (m, reached) = walk(model, a, goals, scene.floor_height);
+        let facing = (w.route.points[1] - w.route.points[0]).with_y(0.0).normalize_or(goals[0].tangent);
+        let (m, reached) = walk(model, a, facing, goals, scene.floor_height);
         let metrics = evaluate(&m, scene.floor_height, Some(&w.route.points), Some(w.end), Some(&grid));
         println!("  {name} path {}: {:.1} m in {:.1} s, {} goals, reached {reached}/{}, final error {:.3} m", rows.len() + 1, w.route.length, m.duration(), goals.len(), goals.len(), metrics.final_goal_error.unwrap_or(f32::NAN));
         if std::env::var("DEBUG").is_ok() {
@@ -96,6 +112,23 @@ fn scene_walks(model: &WalkModel, name: &str, scene: &Scene, paths: usize, rng: 
                         }
                     }
                 }
+            }
+            let skel_positions = m.positions(skel);
+            for (f, p) in skel_positions.iter().enumerate().filter(|(_, p)| p.iter().any(|q| grid.is_inside(*q))) {
+                let r = m.root[f];
+                let heading = m.rotations[f][0] * Vec3::Z;
+                println!("    frame {f}: root ({:.2},{:.2}) heading ({:.2},{:.2}), root clearance {:.2} m, off the route {:.2} m, off the goals' polyline {:.2} m", r.x, r.z, heading.x, heading.z, grid.clearance_at(r), off(&w.route.points, r), off(&std::iter::once(a).chain(goals.iter().map(|g| g.position)).collect::<Vec<_>>(), r));
+                let _ = p;
+            }
+            if std::env::var("DEBUG").is_ok_and(|v| v == "2") {
+                let t = last.tangent.with_y(0.0).normalize();
+                let side = Vec3::Y.cross(t);
+                let rows: Vec<String> = m.root.iter().zip(&m.rotations).skip(m.len().saturating_sub(45)).map(|(r, q)| {
+                    let d = (*r - last.position).with_y(0.0);
+                    let h = (q[0] * Vec3::Z).with_y(0.0).normalize();
+                    format!("({:+.2} {:+.2} {:+.0}°)", d.dot(t), d.dot(side), t.cross(h).y.atan2(t.dot(h)).to_degrees())
+                }).collect();
+                println!("    approach (along, across, heading): {}", rows.join(" "));
             }
             println!("    joints in blocked cells: {hits:?}; frames before the end: {frames_in:?}; start {:.2} m and end {:.2} m from furniture; {} frames", grid.clearance_at(a), grid.clearance_at(w.end), m.len());
             let pace: Vec<String> = m.root.chunks(30).collect::<Vec<_>>().windows(2).map(|w| format!("{:.2}", w[0][0].with_y(0.0).distance(w[1][0].with_y(0.0)))).collect();
@@ -173,7 +206,7 @@ fn long_loop(model: &WalkModel, metres: f32) {
     let (goals, per_lap) = loop_goals(metres);
     let start = goals.last().unwrap().position;
     let t = Instant::now();
-    let (m, reached) = walk(model, start, &goals, 0.0);
+    let (m, reached) = walk(model, start, goals[0].tangent, &goals, 0.0);
     let took = t.elapsed().as_secs_f64();
     let walked: f32 = m.root.windows(2).map(|w| w[0].with_y(0.0).distance(w[1].with_y(0.0))).sum();
     println!("\n200 m loop: {} goals ({} laps of {per_lap}), reached {reached}; walked {walked:.0} m in {:.0} s of motion, {took:.0} s to generate", goals.len(), goals.len() / per_lap, m.duration());

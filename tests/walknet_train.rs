@@ -21,7 +21,7 @@ fn fixture_dataset() -> dataset::Dataset {
 }
 
 fn opts(dir: &Path) -> Options {
-    Options { config: WalkNetConfig::TINY, steps: 0, batch: 8, lr: 1e-3, dir: dir.to_path_buf(), checkpoint_every: 5, validate_every: 5, seed: 3, input_noise: 0.0 }
+    Options { config: WalkNetConfig::TINY, steps: 0, batch: 8, lr: 1e-3, dir: dir.to_path_buf(), checkpoint_every: 5, validate_every: 5, seed: 3, input_noise: 0.0, rollout: 0 }
 }
 
 #[test]

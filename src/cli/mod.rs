@@ -92,6 +92,10 @@ struct EngineArgs {
     /// 1.2 m/s, 1.5 m at 1.4; 0 aims at the next goal itself).
     #[arg(long, default_value_t = crate::engine::walk::WalkParams::default().lookahead)]
     lookahead: f32,
+    /// Metres ahead along the path that WalkNet heads for, its goal still --lookahead away:
+    /// smaller follows corners more tightly (0: heads for the --lookahead point itself).
+    #[arg(long, default_value_t = crate::engine::walk::WalkParams::default().steer_lookahead)]
+    steer_lookahead: f32,
     /// Slowest pace (m/s over a second) a walk may fall to before it starts again from real
     /// walking (0: never).
     #[arg(long, default_value_t = crate::engine::walk::WalkParams::default().pace_floor)]
@@ -105,7 +109,7 @@ impl EngineArgs {
     fn params(&self) -> crate::engine::run::EngineParams {
         let d = crate::engine::run::EngineParams::default();
         crate::engine::run::EngineParams {
-            walk: crate::engine::walk::WalkParams { switch_radius: self.switch_radius, blend: self.blend, lookahead: self.lookahead, pace_floor: self.pace_floor, ..d.walk },
+            walk: crate::engine::walk::WalkParams { switch_radius: self.switch_radius, blend: self.blend, lookahead: self.lookahead, steer_lookahead: self.steer_lookahead, pace_floor: self.pace_floor, ..d.walk },
             smoothing: self.smoothing,
             foot_lock: if self.no_foot_lock { None } else { d.foot_lock },
         }
@@ -333,6 +337,10 @@ enum TrainCommand {
         /// Gaussian noise (in standard deviations of each feature) added to the input frames.
         #[arg(long, default_value_t = 0.01)]
         input_noise: f32,
+        /// Let the network generate up to this many frames itself before each batch's loss
+        /// (0: teacher forcing only, as the paper).
+        #[arg(long, default_value_t = 0)]
+        rollout: usize,
         /// Predict each frame as a change from the last input frame (default: absolute
         /// canonical frames, as the paper).
         #[arg(long)]
@@ -415,8 +423,8 @@ pub fn main() -> ExitCode {
             train_cli::transnet(&data, &size, (steps, batch, lr, curriculum, input_noise, velocity_weight), &out, checkpoint_every)
         }
         Command::Train { net: TrainCommand::Prior { data, size, steps, batch, lr, out, checkpoint_every, kl } } => train_cli::prior(&data, &size, (steps, batch, lr, kl), &out, checkpoint_every),
-        Command::Train { net: TrainCommand::Walknet { data, size, steps, batch, lr, out, checkpoint_every, input_noise, residual, extrapolate_root } } => {
-            train_cli::walknet(&data, &size, (residual, extrapolate_root), steps, batch, lr, &out, checkpoint_every, input_noise)
+        Command::Train { net: TrainCommand::Walknet { data, size, steps, batch, lr, out, checkpoint_every, input_noise, rollout, residual, extrapolate_root } } => {
+            train_cli::walknet(&data, &size, (residual, extrapolate_root), steps, batch, lr, &out, checkpoint_every, (input_noise, rollout))
         }
         Command::Data { command: DataCommand::Body { glb, map, output } } => {
             let map: std::collections::HashMap<String, String> = match std::fs::read_to_string(&map)

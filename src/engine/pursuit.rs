@@ -41,6 +41,19 @@ pub fn aim(body: Vec3, from: Vec3, goals: &[Goal], next: usize, lookahead: f32, 
     Goal { position: p.0.with_y(end.position.y), tangent: p.1 }
 }
 
+/// A goal in the direction of `near` at the distance of `far`, with `near`'s tangent: the
+/// pace command of a far aim, steered like a near one.
+///
+/// Round a corner, the point `lookahead` ahead along the path lies inside the turn, and a
+/// walker aimed at it cuts the corner by a good part of the lookahead, into the furniture the
+/// path turned round. A nearer point cuts less, but as WalkNet's goal it reads as a slow walk's.
+pub fn steer_through(body: Vec3, near: &Goal, far: &Goal) -> Goal {
+    let flat = |v: Vec3| v.with_y(0.0);
+    let distance = flat(far.position - body).length();
+    let direction = flat(near.position - body).normalize_or(flat(near.tangent));
+    Goal { position: (flat(body) + direction * distance).with_y(far.position.y), tangent: near.tangent }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -72,5 +85,19 @@ mod tests {
         let goals = vec![goal(0.0, 1.0, 0.0, 1.0), goal(0.0, 2.0, 0.0, 1.0)];
         let g = aim(Vec3::new(0.0, 0.0, 1.8), Vec3::new(0.0, 0.0, 1.0), &goals, 1, 1.5, 0.5);
         assert!(g.position.distance(Vec3::new(0.0, 0.0, 2.5)) < 1e-5, "{:?}", g.position);
+    }
+
+    #[test]
+    fn steering_through_a_near_point_keeps_the_far_distance_and_cuts_a_corner_less() {
+        // Along +Z to (0, 2), then along +X; the body 0.5 m before the corner.
+        let goals = vec![goal(0.0, 1.0, 0.0, 1.0), goal(0.0, 2.0, 1.0, 1.0), goal(1.0, 2.0, 1.0, 0.0), goal(2.0, 2.0, 1.0, 0.0), goal(3.0, 2.0, 1.0, 0.0)];
+        let body = Vec3::new(0.0, 0.0, 1.5);
+        let far = aim(body, Vec3::new(0.0, 0.0, 1.0), &goals, 1, 1.5, 1.0);
+        let near = aim(body, Vec3::new(0.0, 0.0, 1.0), &goals, 1, 0.75, 1.0);
+        let g = steer_through(body, &near, &far);
+        assert!((g.position.distance(body) - far.position.distance(body)).abs() < 1e-5, "the pace command is the far one");
+        let heading = |p: Vec3| (p - body).normalize();
+        assert!(heading(g.position).angle_between(Vec3::Z) < heading(far.position).angle_between(Vec3::Z), "it heads less far round the corner");
+        assert_eq!(g.tangent, near.tangent);
     }
 }

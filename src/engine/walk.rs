@@ -33,6 +33,10 @@ pub struct WalkParams {
     /// How far ahead along the goals WalkNet is aimed (metres; `pursuit`): the pace it keeps.
     /// 0 aims at the next goal itself.
     pub lookahead: f32,
+    /// How far ahead along the goals WalkNet is steered (metres; `pursuit::steer_through`):
+    /// it heads for that point, with its goal still `lookahead` away. 0 steers at the
+    /// lookahead itself.
+    pub steer_lookahead: f32,
     /// Slowest pace (m/s, over the last second) WalkNet may fall to away from the walk's end
     /// before it reads a second of the seed walk again instead of its own frames (0: never).
     /// Its data has slow walks too, and a walk that slowed into one stayed in it: on a 200 m
@@ -42,7 +46,7 @@ pub struct WalkParams {
 
 impl Default for WalkParams {
     fn default() -> Self {
-        WalkParams { switch_radius: 0.5, max_frames_per_goal: 300, blend: 0.0, stride: 1, lookahead: 1.5, pace_floor: 0.8 }
+        WalkParams { switch_radius: 0.5, max_frames_per_goal: 300, blend: 0.0, stride: 1, lookahead: 1.5, steer_lookahead: 0.75, pace_floor: 0.8 }
     }
 }
 
@@ -210,8 +214,10 @@ pub fn follow(model: &WalkModel, seed: &Motion, goals: &[Goal], params: WalkPara
     // Weighted sums of the forecasts of each coming frame, and their total weights.
     let mut sums = vec![[0.0f32; FEATURES]; k];
     let mut weights = vec![0.0f32; k];
-    // Nearest distance to the final goal so far, and the walk's length then.
-    let mut closest = (f32::MAX, 0);
+    // Nearest distance to the final goal so far, of the mean of the last frames; and of a
+    // single frame, with the walk's length up to that frame.
+    let mut closest = f32::MAX;
+    let mut nearest = (f32::MAX, 0);
     let stride = params.stride.clamp(1, k);
     // What the network reads: the last frames of `m`, or, after a stall, real walking; and
     // the fade from the stalled frames into what the network makes of it.
@@ -238,7 +244,14 @@ pub fn follow(model: &WalkModel, seed: &Motion, goals: &[Goal], params: WalkPara
         // a goal well and has never learned to arrive at one (its goals are ahead of it).
         let aim = if params.lookahead > 0.0 {
             let from = if reached == 0 { start } else { goals[reached - 1].position };
-            super::pursuit::aim(m.root[m.len() - 1], from, goals, reached, params.lookahead, FINAL_LOOKAHEAD)
+            let body = m.root[m.len() - 1];
+            let far = super::pursuit::aim(body, from, goals, reached, params.lookahead, FINAL_LOOKAHEAD);
+            if params.steer_lookahead > 0.0 && params.steer_lookahead < params.lookahead {
+                let near = super::pursuit::aim(body, from, goals, reached, params.steer_lookahead, FINAL_LOOKAHEAD);
+                super::pursuit::steer_through(body, &near, &far)
+            } else {
+                far
+            }
         } else if reached + 1 == goals.len() {
             Goal { position: g.position + g.tangent.with_y(0.0).normalize_or_zero() * FINAL_LOOKAHEAD, tangent: g.tangent }
         } else {
@@ -280,16 +293,19 @@ pub fn follow(model: &WalkModel, seed: &Motion, goals: &[Goal], params: WalkPara
             on_goal += 1;
             let distance = root.with_y(0.0).distance(goals[reached].position.with_y(0.0));
             if reached + 1 == goals.len() {
-                // Judged on the mean of the last few frames: single frames are noisy.
+                // When to stop is judged on the mean of the last few frames (single frames are
+                // noisy); where, on single frames: the walk ends on the frame nearest the goal
+                // among those near it, so that its noise lands the end closer, not further.
                 let recent = &m.root[m.len() - 5..];
-                let distance = (recent.iter().sum::<glam::Vec3>() / 5.0).with_y(0.0).distance(goals[reached].position.with_y(0.0));
-                // The last goal is where the walk ends: walk on to the closest approach, and
-                // cut the walk at the frame nearest to the goal.
-                if distance < closest.0 {
-                    closest = (distance, m.len() - 2);
-                } else if closest.0 < FINAL_REACH && distance > closest.0 + FINAL_OVERSHOOT {
-                    m.root.truncate(closest.1);
-                    m.rotations.truncate(closest.1);
+                let mean = (recent.iter().sum::<glam::Vec3>() / 5.0).with_y(0.0).distance(goals[reached].position.with_y(0.0));
+                if mean < FINAL_REACH && distance < nearest.0 {
+                    nearest = (distance, m.len());
+                }
+                if mean < closest {
+                    closest = mean;
+                } else if closest < FINAL_REACH && mean > closest + FINAL_OVERSHOOT {
+                    m.root.truncate(nearest.1);
+                    m.rotations.truncate(nearest.1);
                     reached += 1;
                     break 'walk;
                 }

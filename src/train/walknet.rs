@@ -11,7 +11,7 @@
 
 use crate::data::dataset::Dataset;
 use crate::motion::canonical::Canonical;
-use crate::motion::features::{decode, decode_frame, encode, FEATURES};
+use crate::motion::features::{decode, decode_frame, encode, encode_frame, FEATURES};
 use crate::motion::Motion;
 use crate::nets::adam::Adam;
 use crate::nets::walknet::{WalkNet, WalkNetConfig};
@@ -32,6 +32,9 @@ pub struct Options {
     pub seed: u64,
     /// Standard deviation of the noise added to the (normalized) input frames.
     pub input_noise: f32,
+    /// Most frames of the network's own output fed back before the loss (0: teacher forcing
+    /// only); see [`Trainer::step`].
+    pub rollout: usize,
 }
 
 /// Frames after the last input frame that a training goal may lie: 10–60, i.e. ≈ 0.4–2.6 m
@@ -53,7 +56,16 @@ pub struct State {
     /// The loss: "uniform" L2 (paper) or "weighted" (see [`loss_weights`]).
     #[serde(default = "uniform")]
     pub loss: String,
+    /// Most frames rolled out before the loss (0: teacher forcing; see [`Trainer::step`]).
+    #[serde(default)]
+    pub rollout: usize,
+    /// The last validation loss after [`VALIDATION_ROLLOUT`] frames of the network's own.
+    #[serde(default)]
+    pub val_rollout_loss: Option<f32>,
 }
+
+/// Frames the network generates itself in [`Trainer::validate_rollout`].
+pub const VALIDATION_ROLLOUT: usize = 10;
 
 fn uniform() -> String {
     "uniform".into()
@@ -123,7 +135,7 @@ impl Trainer {
         let mut varmap = VarMap::new();
         let net = WalkNet::new(opts.config, crate::nets::seeded::var_builder(&varmap, opts.seed, &device))?;
         let mut adam = super::common::adam_for(&varmap, opts.lr)?;
-        let mut state = State { step: 0, config: opts.config, lr: opts.lr, batch: opts.batch, train_loss: f32::NAN, val_loss: None, best_val_loss: None, goals: "goal-ahead".into(), loss: "weighted".into() };
+        let mut state = State { step: 0, config: opts.config, lr: opts.lr, batch: opts.batch, train_loss: f32::NAN, val_loss: None, best_val_loss: None, goals: "goal-ahead".into(), loss: "weighted".into(), rollout: opts.rollout, val_rollout_loss: None };
         let mut stats = None;
         if let Some(saved) = super::common::saved_state::<State>(&opts.dir)? {
             if saved.config != opts.config {
@@ -131,7 +143,7 @@ impl Trainer {
             }
             super::common::load_weights(&opts.dir, &mut varmap, &mut adam, saved.step)?;
             stats = Some(candle_core::safetensors::load(opts.dir.join("stats.safetensors"), &device)?);
-            state = State { lr: opts.lr, batch: opts.batch, ..saved };
+            state = State { lr: opts.lr, batch: opts.batch, rollout: opts.rollout, ..saved };
             if state.goals != "goal-ahead" || state.loss != "weighted" {
                 // Validation changes meaning with the goals and the loss; the old best is
                 // not comparable.
@@ -169,25 +181,27 @@ impl Trainer {
             let len = ds.clip(c).len();
             let start = (next(&mut self.rng) % (len - 2 * k) as u64) as usize;
             let goal = self.goal_for(start, len);
-            frames.extend(self.canonical_window(ds, c, start, goal));
+            frames.extend(self.canonical_window(ds, c, start, 2 * k, goal));
         }
         (self.mean, self.std) = crate::data::dataset::mean_and_std(&frames);
         self.rng = saved;
     }
 
-    /// The normalized 2K frames from `start`, canonicalized so that frame `goal` of the clip
-    /// stands at the origin facing +Z.
-    fn window(&self, ds: &Dataset, clip: usize, start: usize, goal: usize, out: &mut Vec<f32>) {
-        for f in self.canonical_window(ds, clip, start, goal) {
-            for k in 0..FEATURES {
-                out.push((f[k] - self.mean[k]) / self.std[k]);
-            }
+    /// The normalized `len` frames from `start`, canonicalized so that frame `goal` of the
+    /// clip stands at the origin facing +Z.
+    fn window(&self, ds: &Dataset, clip: usize, (start, len): (usize, usize), goal: usize, out: &mut Vec<f32>) {
+        for f in self.canonical_window(ds, clip, start, len, goal) {
+            self.normalize_into(&f, out);
         }
     }
 
-    fn canonical_window(&self, ds: &Dataset, clip: usize, start: usize, goal: usize) -> Vec<[f32; FEATURES]> {
+    fn normalize_into(&self, f: &[f32; FEATURES], out: &mut Vec<f32>) {
+        out.extend((0..FEATURES).map(|k| (f[k] - self.mean[k]) / self.std[k]));
+    }
+
+    fn canonical_window(&self, ds: &Dataset, clip: usize, start: usize, len: usize, goal: usize) -> Vec<[f32; FEATURES]> {
         let frames = ds.clip(clip);
-        let motion = decode(&frames[start..start + 2 * self.state.config.frames], 30.0);
+        let motion = decode(&frames[start..start + len], 30.0);
         let (root, rot) = decode_frame(&frames[goal]);
         let at_goal = Motion { fps: 30.0, root: vec![root], rotations: vec![rot] };
         encode(&Canonical::of_frame(&at_goal, 0).apply(&motion))
@@ -208,32 +222,54 @@ impl Trainer {
         ((-2.0 * a.ln()).sqrt() * (std::f64::consts::TAU * b).cos()) as f32
     }
 
-    /// A batch of random training windows: (input, target), each `[batch, K, 219]`.
-    pub fn batch(&mut self, ds: &Dataset, batch: usize) -> Result<(Tensor, Tensor)> {
+    /// A batch of random training windows: (input, target), each `[batch, K, 219]`, the
+    /// input after `rollout` frames of the network's own (see [`Trainer::step`]).
+    pub fn batch(&mut self, ds: &Dataset, batch: usize, rollout: usize) -> Result<(Tensor, Tensor)> {
         let k = self.state.config.frames;
-        let train: Vec<usize> = (0..ds.clips()).filter(|&c| !ds.validation[c] && ds.clip(c).len() > 2 * k).collect();
-        let total: usize = train.iter().map(|&c| ds.clip(c).len() - 2 * k).sum();
-        let mut data = Vec::with_capacity(batch * 2 * k * FEATURES);
+        let len = 2 * k + rollout;
+        let train: Vec<usize> = (0..ds.clips()).filter(|&c| !ds.validation[c] && ds.clip(c).len() > len).collect();
+        let total: usize = train.iter().map(|&c| ds.clip(c).len() - len).sum();
+        let mut data = Vec::with_capacity(batch * len * FEATURES);
         for _ in 0..batch {
             // Uniform over all windows: pick a window index, find its clip.
             let mut w = (next(&mut self.rng) % total.max(1) as u64) as usize;
             for &c in &train {
-                let n = ds.clip(c).len() - 2 * k;
+                let n = ds.clip(c).len() - len;
                 if w < n {
-                    let goal = self.goal_for(w, ds.clip(c).len());
-                    self.window(ds, c, w, goal, &mut data);
+                    let goal = self.goal_for(w + rollout, ds.clip(c).len());
+                    self.window(ds, c, (w, len), goal, &mut data);
                     break;
                 }
                 w -= n;
             }
         }
-        let t = Tensor::from_vec(data, (batch, 2 * k, FEATURES), &self.device)?;
+        let t = Tensor::from_vec(data, (batch, len, FEATURES), &self.device)?;
         let mut input = t.narrow(1, 0, k)?;
         if self.input_noise > 0.0 {
             let noise: Vec<f32> = (0..batch * k * FEATURES).map(|_| self.gaussian() * self.input_noise).collect();
             input = (input + Tensor::from_vec(noise, (batch, k, FEATURES), &self.device)?)?;
         }
-        Ok((input, t.narrow(1, k, k)?))
+        Ok((self.roll_out(&input, rollout)?, t.narrow(1, k + rollout, k)?))
+    }
+
+    /// `frames` steps of generation as the engine runs it: the network reads the last K
+    /// frames, its first predicted frame is re-orthonormalized (decoded to rotations and
+    /// encoded again) and appended. No gradient flows through the generated frames.
+    fn roll_out(&self, input: &Tensor, frames: usize) -> Result<Tensor> {
+        let k = self.state.config.frames;
+        let mut x = input.clone();
+        for _ in 0..frames {
+            let first = self.net.forward(&x)?.detach().narrow(1, 0, 1)?.squeeze(1)?.to_vec2::<f32>()?;
+            let mut data = Vec::with_capacity(first.len() * FEATURES);
+            for row in &first {
+                let f: Vec<f32> = (0..FEATURES).map(|j| row[j] * self.std[j] + self.mean[j]).collect();
+                let (root, rot) = decode_frame(&f);
+                self.normalize_into(&encode_frame(root, &rot), &mut data);
+            }
+            let y = Tensor::from_vec(data, (first.len(), 1, FEATURES), &self.device)?;
+            x = Tensor::cat(&[x.narrow(1, 1, k - 1)?, y], 1)?;
+        }
+        Ok(x)
     }
 
     /// Weighted L2 on normalized features (see [`loss_weights`]).
@@ -242,8 +278,14 @@ impl Trainer {
     }
 
     /// One step; returns the loss and how many variables received a gradient.
+    ///
+    /// With `rollout` R > 0 each batch first lets the network generate r frames itself (r
+    /// uniform in 0..=R, one r per batch) and is then judged against the data's frames after
+    /// them: teacher forcing alone never shows the network its own slightly-off frames, and
+    /// at run time their errors compound over a long walk.
     pub fn step(&mut self, ds: &Dataset) -> Result<(f32, usize)> {
-        let (x, y) = self.batch(ds, self.state.batch)?;
+        let r = if self.state.rollout == 0 { 0 } else { (next(&mut self.rng) % (self.state.rollout as u64 + 1)) as usize };
+        let (x, y) = self.batch(ds, self.state.batch, r)?;
         let loss = self.loss(&x, &y)?;
         let touched = self.adam.backward_step(&loss)?;
         self.state.step = self.adam.step;
@@ -255,13 +297,31 @@ impl Trainer {
     /// Mean loss over fixed windows of the validation clips (one every K frames, each with its
     /// goal 35 frames past the input half, the middle of [`GOAL_AHEAD`]; no input noise).
     pub fn validate(&mut self, ds: &Dataset) -> Result<f32> {
+        let v = self.validation_loss(ds, 0)?;
+        self.state.val_loss = Some(v);
+        if self.state.best_val_loss.is_none_or(|b| v < b) {
+            self.state.best_val_loss = Some(v);
+        }
+        Ok(v)
+    }
+
+    /// The same windows, judged after the network generated [`VALIDATION_ROLLOUT`] frames
+    /// itself: how well it carries on from its own output.
+    pub fn validate_rollout(&mut self, ds: &Dataset) -> Result<f32> {
+        let v = self.validation_loss(ds, VALIDATION_ROLLOUT)?;
+        self.state.val_rollout_loss = Some(v);
+        Ok(v)
+    }
+
+    fn validation_loss(&self, ds: &Dataset, rollout: usize) -> Result<f32> {
         let k = self.state.config.frames;
+        let len = 2 * k + rollout;
         let mut windows = Vec::new();
         for c in (0..ds.clips()).filter(|&c| ds.validation[c]) {
             let n = ds.clip(c).len();
             let mut s = 0;
-            while s + 2 * k <= n {
-                windows.push((c, s, (s + k - 1 + (GOAL_AHEAD.0 + GOAL_AHEAD.1) / 2).min(n - 1)));
+            while s + len <= n {
+                windows.push((c, s, (s + rollout + k - 1 + (GOAL_AHEAD.0 + GOAL_AHEAD.1) / 2).min(n - 1)));
                 s += k;
             }
         }
@@ -272,18 +332,14 @@ impl Trainer {
         for chunk in windows.chunks(64) {
             let mut data = Vec::new();
             for &(c, s, g) in chunk {
-                self.window(ds, c, s, g, &mut data);
+                self.window(ds, c, (s, len), g, &mut data);
             }
-            let t = Tensor::from_vec(data, (chunk.len(), 2 * k, FEATURES), &self.device)?;
-            let l = self.loss(&t.narrow(1, 0, k)?, &t.narrow(1, k, k)?)?.to_scalar::<f32>()?;
+            let t = Tensor::from_vec(data, (chunk.len(), len, FEATURES), &self.device)?;
+            let x = self.roll_out(&t.narrow(1, 0, k)?, rollout)?;
+            let l = self.loss(&x, &t.narrow(1, k + rollout, k)?)?.to_scalar::<f32>()?;
             sum += l * chunk.len() as f32;
         }
-        let v = sum / windows.len() as f32;
-        self.state.val_loss = Some(v);
-        if self.state.best_val_loss.is_none_or(|b| v < b) {
-            self.state.best_val_loss = Some(v);
-        }
-        Ok(v)
+        Ok(sum / windows.len() as f32)
     }
 
     /// Weights, normalization statistics, Adam moments and state (see
