@@ -59,3 +59,37 @@ fn a_long_straight_walk_keeps_its_pace_to_the_end() {
     let (first, last) = (pace(&m, 0, 300), pace(&m, m.len() - 330, m.len() - 30));
     assert!(first > 1.1 && last > 1.1, "{first:.2} m/s in the first 10 s, {last:.2} in the last 10 s before the end");
 }
+
+/// Horizontal distance from `p` to the polyline `points`.
+fn off(points: &[Vec3], p: Vec3) -> f32 {
+    points
+        .windows(2)
+        .map(|w| {
+            let (a, b, p) = (w[0].with_y(0.0), w[1].with_y(0.0), p.with_y(0.0));
+            let t = ((p - a).dot(b - a) / (b - a).length_squared()).clamp(0.0, 1.0);
+            p.distance(a + (b - a) * t)
+        })
+        .fold(f32::MAX, f32::min)
+}
+
+#[test]
+fn round_a_corner_the_walk_keeps_close_to_the_path_and_ends_at_its_goal() {
+    let model = WalkModel::shipped().unwrap();
+    // 6 m along +Z, a right angle, 6 m along +X.
+    let path = [Vec3::ZERO, Vec3::new(0.0, 0.0, 6.0), Vec3::new(6.0, 0.0, 6.0)];
+    let goals = choreo::nav::path::sample_goals(&path, 1.0, None);
+    let seed = place_seed(&seed_walk(), Vec3::ZERO, Vec3::Z);
+    let widest = |params: WalkParams| {
+        let (m, reached) = follow(&model, &seed, &goals, params).unwrap();
+        assert_eq!(reached, goals.len());
+        let widest = m.root.iter().map(|r| off(&path, *r)).fold(0.0, f32::max);
+        (widest, m.root.last().unwrap().with_y(0.0).distance(path[2]))
+    };
+    let (steered, end) = widest(WalkParams::default());
+    let (unsteered, _) = widest(WalkParams { steer_lookahead: 0.0, ..WalkParams::default() });
+    // Measured: 0.35 m steered, 0.39 m not. WalkNet turns at most ~50°/s, so a right angle
+    // at walking pace is an arc of a metre or more whichever way it is aimed.
+    assert!(steered < 0.4, "{steered:.2} m off the path at most");
+    assert!(steered < unsteered, "steered through 0.75 m: {steered:.2} m; aimed at 1.5 m: {unsteered:.2} m");
+    assert!(end < 0.1, "the walk ends {end:.3} m from its goal");
+}

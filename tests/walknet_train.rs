@@ -49,3 +49,24 @@ fn a_training_step_reaches_every_parameter_and_steps_lower_the_loss() {
     let again = resumed.validate(&ds).unwrap();
     assert!((again - after).abs() < 1e-4 * after.abs().max(1.0), "{again} vs {after}");
 }
+
+#[test]
+fn training_on_its_own_rollouts_reaches_every_parameter_and_lowers_the_rollout_loss() {
+    let mut ds = fixture_dataset();
+    ds.validation = vec![false, true];
+    let dir = std::env::temp_dir().join(format!("choreo-walknet-rollout-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let mut t = Trainer::new(&Options { rollout: 4, ..opts(&dir) }, &ds).unwrap();
+    let before = t.validate_rollout(&ds).unwrap();
+    let (_, touched) = t.step(&ds).unwrap();
+    assert_eq!(touched, t.adam.var_count(), "the rolled-out frames carry no gradient, the loss on what follows does");
+    for _ in 0..80 {
+        t.step(&ds).unwrap();
+    }
+    let after = t.validate_rollout(&ds).unwrap();
+    assert!(after < before * 0.8, "validation loss after {} own frames {before:.4} → {after:.4}", choreo::train::walknet::VALIDATION_ROLLOUT);
+    t.checkpoint(&dir).unwrap();
+    let state: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("state.json")).unwrap()).unwrap();
+    assert_eq!(state["rollout"], 4, "the checkpoint records how it was trained");
+    let _ = std::fs::remove_dir_all(&dir);
+}
