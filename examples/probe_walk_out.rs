@@ -10,7 +10,15 @@ fn main() {
     let out = compile_source(&path, src, None, &Options::default());
     let plan = out.plan.expect("compiles");
     let models = choreo::engine::run::Models { walk: choreo::engine::walk::WalkModel::shipped().unwrap(), trans: Some(choreo::engine::transition::TransModel::shipped().unwrap()) };
-    let p = choreo::engine::run::run(&plan, &models, Default::default()).unwrap();
+    // `LOCK=0`: without the contact pass; `SMOOTH=0`: without smoothing.
+    let mut params = choreo::engine::run::EngineParams::default();
+    if std::env::var("LOCK").is_ok_and(|v| v == "0") {
+        params.foot_lock = None;
+    }
+    if std::env::var("SMOOTH").is_ok_and(|v| v == "0") {
+        params.smoothing = 0.0;
+    }
+    let p = choreo::engine::run::run(&plan, &models, params).unwrap();
     let m = &p.motion;
     let scene = choreo::scene::embedded::small_house(None).unwrap();
     let grid = choreo::nav::Grid::build(&scene, choreo::nav::NavConfig::default());
@@ -27,5 +35,28 @@ fn main() {
         let net = m.root[r.start].with_y(0.0).distance(m.root[r.end - 1].with_y(0.0));
         let inside: Vec<usize> = r.clone().filter(|&f| positions[f].iter().any(|q| grid.is_inside(*q))).map(|f| f - r.start).collect();
         println!("line {:>3} after {prev:<5}: {:>4} frames, {:.1} m covered, {:.1} m net, {:.2} m/s; frames in furniture {inside:?}", ph.line, r.len(), dist, net, dist / secs);
+        if std::env::var("DEBUG").is_ok() {
+            let walk = plan.steps.iter().find_map(|s| match s {
+                choreo::plan::Step::Walk(w) if w.line == ph.line => Some(w),
+                _ => None,
+            });
+            for &f in &inside {
+                let f = r.start + f;
+                let joints: Vec<String> = positions[f].iter().enumerate().filter(|(_, q)| grid.is_inside(**q)).map(|(j, q)| {
+                    let owner = grid.index(grid.cell_of(*q)).and_then(|i| scene.objects.get(grid.owner[i] as usize)).map_or("?".to_string(), |o| o.instance.clone());
+                    format!("{j}@{owner} ({:.2},{:.2},{:.2}), {:.2} m from the root", q.x, q.y, q.z, q.with_y(0.0).distance(m.root[f].with_y(0.0)))
+                }).collect();
+                let off = walk.map_or(f32::NAN, |w| {
+                    let pts: Vec<glam::Vec3> = w.path.iter().map(|p| glam::Vec3::from_array(*p).with_y(0.0)).collect();
+                    let p = m.root[f].with_y(0.0);
+                    pts.windows(2).map(|s| { let ab = s[1] - s[0]; let t = if ab.length_squared() > 1e-9 { ((p - s[0]).dot(ab) / ab.length_squared()).clamp(0.0, 1.0) } else { 0.0 }; p.distance(s[0] + ab * t) }).fold(f32::MAX, f32::min)
+                });
+                println!("    frame {}: root ({:.2},{:.2}), {:.2} m off the path, clearance {:.2} m: {}", f - r.start, m.root[f].x, m.root[f].z, off, grid.clearance_at(m.root[f]), joints.join(" "));
+            }
+            if let Some(w) = walk {
+                let pts: Vec<String> = w.path.iter().map(|p| format!("({:.2},{:.2})", p[0], p[2])).collect();
+                println!("    path {}", pts.join(" "));
+            }
+        }
     }
 }

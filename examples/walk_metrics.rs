@@ -46,7 +46,10 @@ fn walk(model: &WalkModel, start: Vec3, facing: Vec3, goals: &[Goal], floor: f32
     let all = choreo::engine::smooth::smooth(&all, sigma);
     let m = Motion { fps: all.fps, root: all.root[k..].to_vec(), rotations: all.rotations[k..].to_vec() };
     if std::env::var("LOCK").map_or(true, |v| v != "0") {
-        (choreo::engine::contact::lock_feet(&m, floor, Default::default()), reached)
+        let env = |k: &str| std::env::var(k).ok().and_then(|v| v.parse::<f32>().ok());
+        let d = choreo::engine::contact::FootLock::default();
+        let lock = choreo::engine::contact::FootLock { speed: env("LOCK_SPEED").unwrap_or(d.speed), max_slide: env("LOCK_SLIDE").unwrap_or(d.max_slide), height: env("LOCK_HEIGHT").unwrap_or(d.height), ..d };
+        (choreo::engine::contact::lock_feet(&m, floor, lock), reached)
     } else {
         (m, reached)
     }

@@ -93,3 +93,23 @@ fn round_a_corner_the_walk_keeps_close_to_the_path_and_ends_at_its_goal() {
     assert!(steered < unsteered, "steered through 0.75 m: {steered:.2} m; aimed at 1.5 m: {unsteered:.2} m");
     assert!(end < 0.1, "the walk ends {end:.3} m from its goal");
 }
+
+#[test]
+fn the_contact_pass_pins_planted_feet_without_dragging_the_legs() {
+    let model = WalkModel::shipped().unwrap();
+    let seed = place_seed(&seed_walk(), Vec3::ZERO, Vec3::Z);
+    let (m, _) = follow(&model, &seed, &straight(12), WalkParams::default()).unwrap();
+    let m = choreo::engine::smooth::smooth(&m, choreo::engine::run::DEFAULT_SMOOTHING);
+    let lock = choreo::engine::contact::FootLock::default();
+    let locked = choreo::engine::contact::lock_feet(&m, 0.0, lock);
+    let skel = choreo::body::Skeleton::get();
+    let (a, b) = (m.positions(skel), locked.positions(skel));
+    let moved: Vec<f32> = a.iter().zip(&b).flat_map(|(p, q)| [7, 8].map(|j| p[j].distance(q[j]))).collect();
+    let mean = moved.iter().sum::<f32>() / moved.len() as f32;
+    let most = moved.iter().copied().fold(0.0, f32::max);
+    // Contacts found by toe height alone ran across whole steps and moved the ankles by
+    // 33 cm on average.
+    assert!(mean < 0.04, "the ankles moved {:.1} cm on average", 100.0 * mean);
+    assert!(most <= lock.max_slide + 0.01, "an ankle moved {:.1} cm", 100.0 * most);
+    assert!(moved.iter().any(|d| *d > 0.005), "some contact was pinned");
+}

@@ -1,11 +1,17 @@
-//! Foot contact clean-up: where a foot's toe tip is on the floor, pin it there.
+//! Foot contact clean-up: where a foot's toe tip is on the floor and nearly still, pin it there.
 //!
 //! WalkNet's feet slide a little while planted, because each frame is a fresh prediction. This
 //! pass finds each foot's contacts (runs of frames with the toe tip within `height` of the
-//! floor), holds the foot at the mean of where the network put it during the run, and moves the
-//! leg there with analytic two-bone IK (hip and knee turn; the ankle keeps its orientation, so
-//! the whole foot moves rigidly). The correction fades in and out over `blend` frames either
-//! side of a contact, and a toe below the floor is lifted onto it. The pelvis is not touched.
+//! floor and moving slower than `speed`), holds the foot at the mean of where the network put it
+//! during the run, and moves the leg there with analytic two-bone IK (hip and knee turn; the
+//! ankle keeps its orientation, so the whole foot moves rigidly). The correction fades in and
+//! out over `blend` frames either side of a contact, and a toe below the floor in a contact is
+//! lifted onto it. The pelvis is not touched.
+//!
+//! Height alone is not a contact: WalkNet's toes pass within a few centimetres of the floor in
+//! mid-swing, at 10–20 cm a frame, and contacts found by height ran across whole steps (a run
+//! of 24 frames covered 0.9 m); pinned at its mean, the leg was stretched towards a point far
+//! behind or ahead, and the ankles of `scripts/tour.choreo` were moved 33 cm on average.
 
 use crate::body::mesh::BodyMesh;
 use crate::body::{Skeleton, JOINTS};
@@ -14,15 +20,21 @@ use glam::{Quat, Vec3};
 
 #[derive(Clone, Copy, Debug)]
 pub struct FootLock {
-    /// Toe-tip height above the floor (metres) below which a foot is planted.
+    /// Toe-tip height above the floor (metres) below which a foot may be planted.
     pub height: f32,
+    /// Horizontal toe-tip speed (m/s) below which it may be planted: a planted foot of the
+    /// network slides at 1–4 cm a frame, a swinging one moves 10–20.
+    pub speed: f32,
+    /// Farthest (metres) a contact may carry the foot from where the network put it: a run
+    /// that slid further is split, each part pinned on its own.
+    pub max_slide: f32,
     /// Frames over which a correction fades in before a contact and out after it.
     pub blend: usize,
 }
 
 impl Default for FootLock {
     fn default() -> Self {
-        FootLock { height: 0.03, blend: 4 }
+        FootLock { height: 0.03, speed: 1.2, max_slide: 0.15, blend: 4 }
     }
 }
 
@@ -44,7 +56,7 @@ pub fn lock_feet_holding(m: &Motion, floor: f32, params: FootLock, held: &[bool]
     for leg in LEGS {
         let toe = mesh.toe_tip(leg[3]);
         let track: Vec<Vec3> = (0..m.len()).map(|f| mesh.skin_vertex(skel, &out.pose(skel, f), toe)).collect();
-        let offsets = corrections(&track, floor, params, held);
+        let offsets = corrections(&track, floor, m.fps, params, held);
         for (f, o) in offsets.iter().enumerate() {
             if o.length_squared() > 1e-10 {
                 move_foot(skel, &mut out.rotations[f], out.root[f], leg, *o);
@@ -56,9 +68,15 @@ pub fn lock_feet_holding(m: &Motion, floor: f32, params: FootLock, held: &[bool]
 
 /// Per frame, how far the foot should move: to the contact's pinned point inside a contact,
 /// fading to nothing outside.
-fn corrections(track: &[Vec3], floor: f32, params: FootLock, held: &[bool]) -> Vec<Vec3> {
+fn corrections(track: &[Vec3], floor: f32, fps: f32, params: FootLock, held: &[bool]) -> Vec<Vec3> {
     let n = track.len();
-    let planted: Vec<bool> = track.iter().map(|p| p.y - floor < params.height).collect();
+    let is_held = |i: usize| held.get(i).copied().unwrap_or(false);
+    // Speed by central differences (one-sided at the ends).
+    let speed = |i: usize| {
+        let (a, b) = (i.saturating_sub(1), (i + 1).min(n - 1));
+        if b == a { 0.0 } else { track[b].with_y(0.0).distance(track[a].with_y(0.0)) * fps / (b - a) as f32 }
+    };
+    let planted: Vec<bool> = (0..n).map(|i| track[i].y - floor < params.height && (speed(i) < params.speed || is_held(i))).collect();
     let mut offsets = vec![Vec3::ZERO; n];
     let mut runs = Vec::new();
     let mut f = 0;
@@ -67,14 +85,15 @@ fn corrections(track: &[Vec3], floor: f32, params: FootLock, held: &[bool]) -> V
             f += 1;
             continue;
         }
+        // A run ends where the foot leaves the floor, or where it has slid `max_slide` from
+        // the run's first frame (held frames slide as the plan has them).
         let start = f;
-        while f < n && planted[f] {
+        while f < n && planted[f] && (is_held(f) || track[f].with_y(0.0).distance(track[start].with_y(0.0)) <= params.max_slide) {
             f += 1;
         }
         runs.push(start..f);
     }
     for run in &runs {
-        let is_held = |i: usize| held.get(i).copied().unwrap_or(false);
         let mean = run.clone().map(|i| track[i].with_y(0.0)).sum::<Vec3>() / run.len() as f32;
         for i in run.clone() {
             let lift = (floor - track[i].y).max(0.0);
@@ -160,8 +179,8 @@ mod tests {
         let mesh = BodyMesh::get();
         let low = mesh.skin_vertex(skel, &pose, mesh.toe_tip(11)).y;
         for i in 0..20 {
-            // The whole body drifts forward 1 cm per frame: a sliding stance.
-            m.push(Vec3::new(0.0, -low, i as f32 * 0.01), rot);
+            // The whole body drifts forward 0.7 cm per frame: a sliding stance.
+            m.push(Vec3::new(0.0, -low, i as f32 * 0.007), rot);
         }
         m
     }
@@ -173,7 +192,7 @@ mod tests {
         let mesh = BodyMesh::get();
         let toe = mesh.toe_tip(11);
         let before: Vec<Vec3> = (0..m.len()).map(|f| mesh.skin_vertex(skel, &m.pose(skel, f), toe)).collect();
-        assert!(before[0].distance(before[19]) > 0.18);
+        assert!(before[0].distance(before[19]) > 0.13);
         let locked = lock_feet(&m, 0.0, FootLock::default());
         let after: Vec<Vec3> = (0..m.len()).map(|f| mesh.skin_vertex(skel, &locked.pose(skel, f), toe)).collect();
         for p in &after {
@@ -215,6 +234,36 @@ mod tests {
             for j in 0..JOINTS {
                 assert!(locked.rotations[f][j].dot(m.rotations[f][j]).abs() > 1.0 - 1e-6);
             }
+        }
+    }
+
+    #[test]
+    fn a_toe_that_skims_the_floor_at_swing_speed_is_not_a_contact() {
+        // The same stance moving 10 cm a frame (3 m/s): a foot in swing, low over the floor.
+        let mut m = standing();
+        for (i, r) in m.root.iter_mut().enumerate() {
+            r.z = i as f32 * 0.1;
+        }
+        let locked = lock_feet(&m, 0.0, FootLock::default());
+        for f in 0..m.len() {
+            assert_eq!(locked.rotations[f], m.rotations[f], "frame {f} is left as it is");
+        }
+    }
+
+    #[test]
+    fn a_contact_that_slides_far_is_split_and_no_pin_is_far_from_the_foot() {
+        // 2 cm a frame (0.6 m/s, under the contact speed) over 30 frames: 0.58 m.
+        let mut m = standing();
+        let (low, rot) = (m.root[0].y, m.rotations[0]);
+        m = Motion::new(30.0);
+        for i in 0..30 {
+            m.push(Vec3::new(0.0, low, i as f32 * 0.02), rot);
+        }
+        let skel = Skeleton::get();
+        let locked = lock_feet(&m, 0.0, FootLock::default());
+        for f in 0..m.len() {
+            let (a, b) = (m.pose(skel, f).positions[8], locked.pose(skel, f).positions[8]);
+            assert!(a.distance(b) <= FootLock::default().max_slide + 1e-3, "frame {f}: the ankle moved {:.3} m", a.distance(b));
         }
     }
 }
