@@ -54,7 +54,10 @@ fn main() {
         };
         let t = std::time::Instant::now();
         // `NOLOCK=1`: without the foot contact pass, to see the networks' own feet.
-        let params = if std::env::var_os("NOLOCK").is_some() { EngineParams { foot_lock: None, ..Default::default() } } else { EngineParams::default() };
+        let mut params = if std::env::var_os("NOLOCK").is_some() { EngineParams { foot_lock: None, ..Default::default() } } else { EngineParams::default() };
+        if let Some(s) = std::env::var("STEER").ok().and_then(|v| v.parse().ok()) {
+            params.walk.steer_lookahead = s;
+        }
         let p = match run(&plan, &models, params) {
             Ok(p) => p,
             Err(e) => {
@@ -140,6 +143,10 @@ fn main() {
             }
             let inside = w.iter().flat_map(|ph| (ph.frames.start + 1..ph.frames.end).filter(|&f| f != join)).map(speed).fold(1e-6, f32::max);
             let ratio = speed(join) / inside;
+            if std::env::var("DEBUG").is_ok() && ratio > 1.0 {
+                let j = (0..JOINTS).max_by(|&a, &b| pos[join][a].distance(pos[join - 1][a]).total_cmp(&pos[join][b].distance(pos[join - 1][b]))).unwrap_or(0);
+                println!("    join {:?} (line {}) → {:?} (line {}) at frame {join}: joint {j} moves {:.1} cm, the fastest within {:.1} cm", w[0].kind, w[0].line, w[1].kind, w[1].line, 100.0 * speed(join), 100.0 * inside);
+            }
             if ratio > worst.0 {
                 worst = (ratio, w[1].line);
             }

@@ -25,8 +25,8 @@ pub struct FootLock {
     /// Horizontal toe-tip speed (m/s) below which it may be planted: a planted foot of the
     /// network slides at 1–4 cm a frame, a swinging one moves 10–20.
     pub speed: f32,
-    /// Farthest (metres) a contact may carry the foot from where the network put it: a run
-    /// that slid further is split, each part pinned on its own.
+    /// Farthest (metres) a contact may slide and still be held at one point: a contact that
+    /// slid further glides through the means of its parts instead (see [`glide`]).
     pub max_slide: f32,
     /// Frames over which a correction fades in before a contact and out after it.
     pub blend: usize,
@@ -85,16 +85,14 @@ fn corrections(track: &[Vec3], floor: f32, fps: f32, params: FootLock, held: &[b
             f += 1;
             continue;
         }
-        // A run ends where the foot leaves the floor, or where it has slid `max_slide` from
-        // the run's first frame (held frames slide as the plan has them).
         let start = f;
-        while f < n && planted[f] && (is_held(f) || track[f].with_y(0.0).distance(track[start].with_y(0.0)) <= params.max_slide) {
+        while f < n && planted[f] {
             f += 1;
         }
         runs.push(start..f);
     }
     for run in &runs {
-        let mean = run.clone().map(|i| track[i].with_y(0.0)).sum::<Vec3>() / run.len() as f32;
+        let glide = glide(&track[run.clone()], params.max_slide);
         for i in run.clone() {
             let lift = (floor - track[i].y).max(0.0);
             // A held frame stays where it is; the frames between holds slide the foot from the
@@ -105,7 +103,7 @@ fn corrections(track: &[Vec3], floor: f32, fps: f32, params: FootLock, held: &[b
                 (Some(a), Some(b)) if a == b => track[i].with_y(0.0),
                 (Some(a), Some(b)) => track[a].with_y(0.0).lerp(track[b].with_y(0.0), (i - a) as f32 / (b - a) as f32),
                 (Some(k), None) | (None, Some(k)) => track[k].with_y(0.0),
-                (None, None) => mean,
+                (None, None) => glide[i - run.start],
             };
             offsets[i] = (pin - track[i].with_y(0.0)) + Vec3::Y * lift;
         }
@@ -129,6 +127,36 @@ fn corrections(track: &[Vec3], floor: f32, fps: f32, params: FootLock, held: &[b
         }
     }
     offsets
+}
+
+/// Where a contact holds the foot, frame by frame: the mean of where the network put it, or,
+/// for a contact that slid further than `max_slide`, a glide through the means of its parts
+/// (each at most `max_slide` across), linear between their middle frames. One pin for a long
+/// slide would stretch the leg towards it; a pin per part would jump at their seams.
+fn glide(track: &[Vec3], max_slide: f32) -> Vec<Vec3> {
+    let flat: Vec<Vec3> = track.iter().map(|p| p.with_y(0.0)).collect();
+    let mut parts = Vec::new();
+    let mut start = 0;
+    for i in 0..=flat.len() {
+        if i == flat.len() || flat[i].distance(flat[start]) > max_slide {
+            let mean = flat[start..i].iter().sum::<Vec3>() / (i - start) as f32;
+            parts.push((0.5 * (start + i - 1) as f32, mean));
+            start = i;
+        }
+    }
+    (0..flat.len())
+        .map(|i| {
+            let t = i as f32;
+            match parts.iter().position(|p| p.0 >= t) {
+                None => parts[parts.len() - 1].1,
+                Some(0) => parts[0].1,
+                Some(k) => {
+                    let ((ta, a), (tb, b)) = (parts[k - 1], parts[k]);
+                    a.lerp(b, (t - ta) / (tb - ta))
+                }
+            }
+        })
+        .collect()
 }
 
 /// Two-bone IK: turn hip and knee so that the ankle moves by `offset`, and keep the ankle's
@@ -251,7 +279,7 @@ mod tests {
     }
 
     #[test]
-    fn a_contact_that_slides_far_is_split_and_no_pin_is_far_from_the_foot() {
+    fn a_contact_that_slides_far_glides_without_a_jump_and_no_pin_is_far_from_the_foot() {
         // 2 cm a frame (0.6 m/s, under the contact speed) over 30 frames: 0.58 m.
         let mut m = standing();
         let (low, rot) = (m.root[0].y, m.rotations[0]);
@@ -264,6 +292,10 @@ mod tests {
         for f in 0..m.len() {
             let (a, b) = (m.pose(skel, f).positions[8], locked.pose(skel, f).positions[8]);
             assert!(a.distance(b) <= FootLock::default().max_slide + 1e-3, "frame {f}: the ankle moved {:.3} m", a.distance(b));
+            if f > 0 {
+                let step = b.distance(locked.pose(skel, f - 1).positions[8]);
+                assert!(step < 0.03, "frame {f}: the ankle jumps {:.3} m", step);
+            }
         }
     }
 }

@@ -64,9 +64,8 @@ pub fn join(before: &Motion, infilled: &mut Motion, target: (Vec3, &[Quat; JOINT
     if n < 2 || b < 2 {
         return;
     }
-    // The frames before are real motion (mocap, a hold, walking already smoothed): their last
-    // step is their velocity. The network's frames carry frame-to-frame noise, so theirs is
-    // measured over several frames.
+    // Velocities are measured over several frames on both sides: the network's frames carry
+    // frame-to-frame noise.
     let start = carry_on(before, (infilled.root[0], &infilled.rotations[0]));
     let k = VELOCITY_FRAMES.min(n - 1);
     let expected_target = extrapolate((infilled.root[n - 1 - k], &infilled.rotations[n - 1 - k]), (infilled.root[n - 1], &infilled.rotations[n - 1]), k);
@@ -81,11 +80,15 @@ pub fn join(before: &Motion, infilled: &mut Motion, target: (Vec3, &[Quat; JOINT
     }
 }
 
-/// The correction that turns `first` into the frame that carries on the last step of
-/// `before` (two frames or more): real motion, whose last step is its velocity.
+/// The correction that turns `first` into the frame that carries on `before` (two frames or
+/// more) at its velocity over its last few frames. Its last step alone is not its velocity
+/// where `before` is the network's walking, whose frames are noisy by centimetres: a walk's
+/// last step carried on put a 48 cm jump of the right foot into the join of a walk and a
+/// `touch` (`scripts/long_chain.choreo`, line 18), 2.3× the fastest joint around it.
 fn carry_on(before: &Motion, first: (Vec3, &[Quat; JOINTS])) -> (Vec3, [Quat; JOINTS]) {
     let b = before.len();
-    let expected = extrapolate((before.root[b - 2], &before.rotations[b - 2]), (before.root[b - 1], &before.rotations[b - 1]), 1);
+    let k = VELOCITY_FRAMES.min(b - 1);
+    let expected = extrapolate((before.root[b - 1 - k], &before.rotations[b - 1 - k]), (before.root[b - 1], &before.rotations[b - 1]), k);
     difference(first, (expected.0, &expected.1))
 }
 
