@@ -1,9 +1,12 @@
-//! The WalkNet numbers of issue 4, on paths nobody tuned on: random walks across the small
-//! house and across a large generated hall (`common/room.rs`), and a 200 m loop.
+//! The WalkNet numbers of issue 4: random walks across the small house and across a large
+//! generated hall (`common/room.rs`), and a 200 m loop. Each `--seed` draws other paths (and
+//! another hall); seed 7 was used to tune the steering, seeds 3 and 42 were not looked at first.
 //!
 //! `cargo run --release --example walk_metrics -- [CHECKPOINT_DIR] [--paths N] [--seed S] [--loop-m M]`
-//! Environment: `BLEND`, `SWITCH`, `STRIDE`, `LOOKAHEAD`, `PACE_FLOOR`, `SMOOTH`, `LOCK` override the engine's
-//! parameters, `SPACING` the distance between goals along a path.
+//! Environment: `BLEND`, `SWITCH`, `STRIDE`, `LOOKAHEAD`, `STEER`, `PACE_FLOOR`, `SMOOTH`, `LOCK`
+//! override the engine's parameters, `LOCK_SPEED`, `LOCK_SLIDE`, `LOCK_HEIGHT` the contact
+//! pass's, `SPACING` the distance between goals along a path; `DEBUG=1` lists the frames in
+//! furniture, `DEBUG=2` also each walk's approach to its end.
 #[path = "common/room.rs"]
 mod room;
 
