@@ -1,5 +1,6 @@
 //! How far the contact pass moves the feet (developer probe): per leg, the share of frames
-//! whose ankle the foot lock moves by more than 5, 10 and 30 cm, on a script's motion.
+//! whose ankle the foot lock moves by more than 5, 10 and 30 cm, on a script's motion; and
+//! how much of the transitions' foot skate comes from toes slower or faster than a contact.
 //! `cargo run --release --example probe_lock -- SCRIPT`
 use choreo::lang::compile::{compile_source, Options};
 
@@ -31,4 +32,22 @@ fn main() {
         let mean = moved.iter().sum::<f32>() / moved.len() as f32;
         println!("{name} ankle: moved {:.1} cm on average; > 5 cm in {:.0}% of frames, > 10 cm in {:.0}%, > 30 cm in {:.0}%", 100.0 * mean, share(0.05), share(0.1), share(0.3));
     }
+    // Where the skate of the transition frames comes from: the paper's per-frame weight
+    // v·(2 − 2^(h/H)) of the right toe tip, split by the toe's speed.
+    let p = choreo::engine::run::run(&plan, &models, choreo::engine::run::EngineParams { foot_lock: Some(lock), ..Default::default() }).unwrap();
+    let v = mesh.toe_tip(11);
+    let track: Vec<glam::Vec3> = (0..p.motion.len()).map(|f| mesh.skin_vertex(skel, &p.motion.pose(skel, f), v)).collect();
+    let (mut slow, mut fast, mut frames) = (0.0f32, 0.0f32, 0usize);
+    for ph in p.phases.iter().filter(|ph| matches!(ph.kind, choreo::engine::run::PhaseKind::Into | choreo::engine::run::PhaseKind::Out)) {
+        for f in ph.frames.clone().filter(|&f| f > 0) {
+            frames += 1;
+            let h = track[f].y - plan.scene.floor_height;
+            if h < 0.025 {
+                let step = track[f].with_y(0.0).distance(track[f - 1].with_y(0.0));
+                let w = step * 100.0 * (2.0 - 2f32.powf(h.max(0.0) / 0.025));
+                if step * p.motion.fps < lock.speed { slow += w } else { fast += w }
+            }
+        }
+    }
+    println!("transition frames {frames}: right toe skate {:.2} cm/frame from toes slower than {} m/s, {:.2} from faster ones", slow / frames as f32, lock.speed, fast / frames as f32);
 }
