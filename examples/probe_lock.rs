@@ -13,7 +13,8 @@ fn main() {
     let env = |k: &str| std::env::var(k).ok().and_then(|v| v.parse::<f32>().ok());
     let d = choreo::engine::contact::FootLock::default();
     let lock = choreo::engine::contact::FootLock { speed: env("LOCK_SPEED").unwrap_or(d.speed), max_slide: env("LOCK_SLIDE").unwrap_or(d.max_slide), height: env("LOCK_HEIGHT").unwrap_or(d.height), ..d };
-    let locked = choreo::engine::run::run(&plan, &models, choreo::engine::run::EngineParams { foot_lock: Some(lock), ..Default::default() }).unwrap().motion;
+    let p = choreo::engine::run::run(&plan, &models, choreo::engine::run::EngineParams { foot_lock: Some(lock), ..Default::default() }).unwrap();
+    let locked = &p.motion;
     let free = choreo::engine::run::run(&plan, &models, choreo::engine::run::EngineParams { foot_lock: None, ..Default::default() }).unwrap().motion;
     let skel = choreo::body::Skeleton::get();
     let (a, b) = (locked.positions(skel), free.positions(skel));
@@ -34,7 +35,6 @@ fn main() {
     }
     // Where the skate of the transition frames comes from: the paper's per-frame weight
     // v·(2 − 2^(h/H)) of the right toe tip, split by the toe's speed.
-    let p = choreo::engine::run::run(&plan, &models, choreo::engine::run::EngineParams { foot_lock: Some(lock), ..Default::default() }).unwrap();
     let v = mesh.toe_tip(11);
     let track: Vec<glam::Vec3> = (0..p.motion.len()).map(|f| mesh.skin_vertex(skel, &p.motion.pose(skel, f), v)).collect();
     let (mut slow, mut fast, mut frames) = (0.0f32, 0.0f32, 0usize);

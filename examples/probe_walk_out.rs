@@ -46,11 +46,7 @@ fn main() {
                     let owner = grid.index(grid.cell_of(*q)).and_then(|i| scene.objects.get(grid.owner[i] as usize)).map_or("?".to_string(), |o| o.instance.clone());
                     format!("{j}@{owner} ({:.2},{:.2},{:.2}), {:.2} m from the root", q.x, q.y, q.z, q.with_y(0.0).distance(m.root[f].with_y(0.0)))
                 }).collect();
-                let off = walk.map_or(f32::NAN, |w| {
-                    let pts: Vec<glam::Vec3> = w.path.iter().map(|p| glam::Vec3::from_array(*p).with_y(0.0)).collect();
-                    let p = m.root[f].with_y(0.0);
-                    pts.windows(2).map(|s| { let ab = s[1] - s[0]; let t = if ab.length_squared() > 1e-9 { ((p - s[0]).dot(ab) / ab.length_squared()).clamp(0.0, 1.0) } else { 0.0 }; p.distance(s[0] + ab * t) }).fold(f32::MAX, f32::min)
-                });
+                let off = walk.map_or(f32::NAN, |w| choreo::eval::distance_to_path(m.root[f], &w.path.iter().map(|p| glam::Vec3::from_array(*p)).collect::<Vec<_>>()));
                 println!("    frame {}: root ({:.2},{:.2}), {:.2} m off the path, clearance {:.2} m: {}", f - r.start, m.root[f].x, m.root[f].z, off, grid.clearance_at(m.root[f]), joints.join(" "));
             }
             if let Some(w) = walk {

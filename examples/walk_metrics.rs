@@ -11,7 +11,7 @@
 mod room;
 
 use choreo::engine::walk::{follow, place_seed, WalkModel, WalkParams};
-use choreo::eval::{evaluate, Metrics};
+use choreo::eval::{distance_to_path, evaluate, Metrics};
 use choreo::motion::Motion;
 use choreo::nav::{self, Destination, Goal, Grid, NavConfig};
 use choreo::scene::Scene;
@@ -56,20 +56,6 @@ fn walk(model: &WalkModel, start: Vec3, facing: Vec3, goals: &[Goal], floor: f32
     } else {
         (m, reached)
     }
-}
-
-/// Horizontal distance from `p` to the polyline `points`.
-fn off(points: &[Vec3], p: Vec3) -> f32 {
-    let p = p.with_y(0.0);
-    points
-        .windows(2)
-        .map(|w| {
-            let (a, b) = (w[0].with_y(0.0), w[1].with_y(0.0));
-            let ab = b - a;
-            let t = if ab.length_squared() > 1e-9 { ((p - a).dot(ab) / ab.length_squared()).clamp(0.0, 1.0) } else { 0.0 };
-            p.distance(a + ab * t)
-        })
-        .fold(f32::MAX, f32::min)
 }
 
 struct Row {
@@ -123,7 +109,7 @@ fn scene_walks(model: &WalkModel, name: &str, scene: &Scene, paths: usize, rng: 
             for (f, p) in skel_positions.iter().enumerate().filter(|(_, p)| p.iter().any(|q| grid.is_inside(*q))) {
                 let r = m.root[f];
                 let heading = m.rotations[f][0] * Vec3::Z;
-                println!("    frame {f}: root ({:.2},{:.2}) heading ({:.2},{:.2}), root clearance {:.2} m, off the route {:.2} m, off the goals' polyline {:.2} m", r.x, r.z, heading.x, heading.z, grid.clearance_at(r), off(&w.route.points, r), off(&std::iter::once(a).chain(goals.iter().map(|g| g.position)).collect::<Vec<_>>(), r));
+                println!("    frame {f}: root ({:.2},{:.2}) heading ({:.2},{:.2}), root clearance {:.2} m, off the route {:.2} m, off the goals' polyline {:.2} m", r.x, r.z, heading.x, heading.z, grid.clearance_at(r), distance_to_path(r, &w.route.points), distance_to_path(r, &std::iter::once(a).chain(goals.iter().map(|g| g.position)).collect::<Vec<_>>()));
                 let _ = p;
             }
             if std::env::var("DEBUG").is_ok_and(|v| v == "2") {

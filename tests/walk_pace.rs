@@ -60,18 +60,6 @@ fn a_long_straight_walk_keeps_its_pace_to_the_end() {
     assert!(first > 1.1 && last > 1.1, "{first:.2} m/s in the first 10 s, {last:.2} in the last 10 s before the end");
 }
 
-/// Horizontal distance from `p` to the polyline `points`.
-fn off(points: &[Vec3], p: Vec3) -> f32 {
-    points
-        .windows(2)
-        .map(|w| {
-            let (a, b, p) = (w[0].with_y(0.0), w[1].with_y(0.0), p.with_y(0.0));
-            let t = ((p - a).dot(b - a) / (b - a).length_squared()).clamp(0.0, 1.0);
-            p.distance(a + (b - a) * t)
-        })
-        .fold(f32::MAX, f32::min)
-}
-
 #[test]
 fn round_a_corner_the_walk_keeps_close_to_the_path_and_ends_at_its_goal() {
     let model = WalkModel::shipped().unwrap();
@@ -82,7 +70,7 @@ fn round_a_corner_the_walk_keeps_close_to_the_path_and_ends_at_its_goal() {
     let widest = |params: WalkParams| {
         let (m, reached) = follow(&model, &seed, &goals, params).unwrap();
         assert_eq!(reached, goals.len());
-        let widest = m.root.iter().map(|r| off(&path, *r)).fold(0.0, f32::max);
+        let widest = m.root.iter().map(|r| choreo::eval::distance_to_path(*r, &path)).fold(0.0, f32::max);
         (widest, m.root.last().unwrap().with_y(0.0).distance(path[2]))
     };
     let (steered, end) = widest(WalkParams::default());

@@ -15,11 +15,18 @@ use glam::Vec3;
 /// past the body's projection on its first segment, with the goals' tangents interpolated,
 /// and no further than `end_extension` past the last goal (along its tangent).
 pub fn aim(body: Vec3, from: Vec3, goals: &[Goal], next: usize, lookahead: f32, end_extension: f32) -> Goal {
+    let [g] = aims(body, from, goals, next, [lookahead], end_extension);
+    g
+}
+
+/// [`aim`] at several lookaheads (ascending) in one walk along the polyline: the steering
+/// point and the goal both run once per generated frame.
+pub fn aims<const N: usize>(body: Vec3, from: Vec3, goals: &[Goal], next: usize, lookaheads: [f32; N], end_extension: f32) -> [Goal; N] {
     let last = goals.len() - 1;
     let flat = |v: Vec3| v.with_y(0.0);
     let end = &goals[last];
     // The polyline's vertices and tangents, the extension past the last goal included, walked
-    // lazily: the aim is within a few goals, and this runs once per generated frame.
+    // lazily: the aims are within a few goals.
     let mut points = std::iter::once((flat(from), goals[next].tangent))
         .chain(goals[next..].iter().map(|g| (flat(g.position), g.tangent)))
         .chain(std::iter::once((flat(end.position) + flat(end.tangent).normalize_or_zero() * end_extension, end.tangent)));
@@ -27,18 +34,22 @@ pub fn aim(body: Vec3, from: Vec3, goals: &[Goal], next: usize, lookahead: f32, 
     // Progress along the first segment: the body's projection on it.
     let ab = flat(goals[next].position) - p.0;
     let along = if ab.length_squared() > 1e-8 { (flat(body) - p.0).dot(ab) / ab.length() } else { 0.0 };
-    let mut left = along.max(0.0) + lookahead;
+    // Arc length from `from` to the start of the current segment.
+    let mut walked = 0.0;
+    let mut out: [Option<Goal>; N] = std::array::from_fn(|_| None);
+    let mut i = 0;
     for q in points {
         let ((pp, tp), (qp, tq)) = (p, q);
         let l = pp.distance(qp);
-        if left <= l && l > 1e-6 {
-            let t = left / l;
-            return Goal { position: pp.lerp(qp, t).with_y(end.position.y), tangent: flat(tp.lerp(tq, t)).normalize_or(flat(tq)) };
+        while i < N && along.max(0.0) + lookaheads[i] - walked <= l && l > 1e-6 {
+            let t = (along.max(0.0) + lookaheads[i] - walked) / l;
+            out[i] = Some(Goal { position: pp.lerp(qp, t).with_y(end.position.y), tangent: flat(tp.lerp(tq, t)).normalize_or(flat(tq)) });
+            i += 1;
         }
-        left -= l;
+        walked += l;
         p = q;
     }
-    Goal { position: p.0.with_y(end.position.y), tangent: p.1 }
+    out.map(|g| g.unwrap_or(Goal { position: p.0.with_y(end.position.y), tangent: p.1 }))
 }
 
 /// A goal in the direction of `near` at the distance of `far`, with `near`'s tangent: the
@@ -94,6 +105,8 @@ mod tests {
         let body = Vec3::new(0.0, 0.0, 1.5);
         let far = aim(body, Vec3::new(0.0, 0.0, 1.0), &goals, 1, 1.5, 1.0);
         let near = aim(body, Vec3::new(0.0, 0.0, 1.0), &goals, 1, 0.75, 1.0);
+        let [near2, far2] = aims(body, Vec3::new(0.0, 0.0, 1.0), &goals, 1, [0.75, 1.5], 1.0);
+        assert_eq!((near2.position, far2.position), (near.position, far.position), "one walk gives what two do");
         let g = steer_through(body, &near, &far);
         assert!((g.position.distance(body) - far.position.distance(body)).abs() < 1e-5, "the pace command is the far one");
         let heading = |p: Vec3| (p - body).normalize();

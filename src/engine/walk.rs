@@ -245,12 +245,11 @@ pub fn follow(model: &WalkModel, seed: &Motion, goals: &[Goal], params: WalkPara
         let aim = if params.lookahead > 0.0 {
             let from = if reached == 0 { start } else { goals[reached - 1].position };
             let body = m.root[m.len() - 1];
-            let far = super::pursuit::aim(body, from, goals, reached, params.lookahead, FINAL_LOOKAHEAD);
             if params.steer_lookahead > 0.0 && params.steer_lookahead < params.lookahead {
-                let near = super::pursuit::aim(body, from, goals, reached, params.steer_lookahead, FINAL_LOOKAHEAD);
+                let [near, far] = super::pursuit::aims(body, from, goals, reached, [params.steer_lookahead, params.lookahead], FINAL_LOOKAHEAD);
                 super::pursuit::steer_through(body, &near, &far)
             } else {
-                far
+                super::pursuit::aim(body, from, goals, reached, params.lookahead, FINAL_LOOKAHEAD)
             }
         } else if reached + 1 == goals.len() {
             Goal { position: g.position + g.tangent.with_y(0.0).normalize_or_zero() * FINAL_LOOKAHEAD, tangent: g.tangent }

@@ -40,6 +40,14 @@ pub fn vertex_track(m: &Motion, mesh: &BodyMesh, skel: &Skeleton, vertex: usize)
     (0..m.len()).map(|f| mesh.skin_vertex(skel, &m.pose(skel, f), vertex)).collect()
 }
 
+/// Horizontal distance from `p` to the path `path` (its points' heights ignored): what the
+/// path deviation measures, frame by frame.
+pub fn distance_to_path(p: Vec3, path: &[Vec3]) -> f32 {
+    let xz = |p: Vec3| Vec2::new(p.x, p.z);
+    let poly: Vec<Vec2> = path.iter().map(|q| xz(*q)).collect();
+    distance_to_polyline(xz(p), &poly)
+}
+
 fn distance_to_polyline(p: Vec2, path: &[Vec2]) -> f32 {
     if path.len() == 1 {
         return p.distance(path[0]);
