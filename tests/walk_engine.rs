@@ -43,7 +43,7 @@ fn tiny_checkpoint() -> std::path::PathBuf {
     let dir = std::env::temp_dir().join(format!("choreo-tiny-walknet-{}", std::process::id()));
     let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/mocap/bandai");
     let (ds, _) = choreo::data::dataset::build(&data, |_, _| {}).unwrap();
-    let opts = choreo::train::walknet::Options { config: WalkNetConfig::TINY, steps: 0, batch: 4, lr: 1e-3, dir: dir.clone(), checkpoint_every: 1, validate_every: 1, seed: 1, input_noise: 0.0, rollout: 0 };
+    let opts = choreo::train::walknet::Options { config: WalkNetConfig::TINY, steps: 0, batch: 4, lr: 1e-3, dir: dir.clone(), checkpoint_every: 1, validate_every: 1, seed: 1, input_noise: 0.0, rollout: 0, foot_weight: 0.0, contact_weight: 0.0 };
     let mut t = choreo::train::walknet::Trainer::new(&opts, &ds).unwrap();
     t.step(&ds).unwrap();
     t.checkpoint(&dir).unwrap();

@@ -341,6 +341,12 @@ enum TrainCommand {
         /// (0: teacher forcing only, as the paper).
         #[arg(long, default_value_t = 0)]
         rollout: usize,
+        /// Weight of the foot joints' positions (m², by forward kinematics) in the loss.
+        #[arg(long, default_value_t = 0.0)]
+        foot_weight: f32,
+        /// Weight of the planted feet's slide (m² per frame) in the loss.
+        #[arg(long, default_value_t = 0.0)]
+        contact_weight: f32,
         /// Predict each frame as a change from the last input frame (default: absolute
         /// canonical frames, as the paper).
         #[arg(long)]
@@ -423,8 +429,8 @@ pub fn main() -> ExitCode {
             train_cli::transnet(&data, &size, (steps, batch, lr, curriculum, input_noise, velocity_weight), &out, checkpoint_every)
         }
         Command::Train { net: TrainCommand::Prior { data, size, steps, batch, lr, out, checkpoint_every, kl } } => train_cli::prior(&data, &size, (steps, batch, lr, kl), &out, checkpoint_every),
-        Command::Train { net: TrainCommand::Walknet { data, size, steps, batch, lr, out, checkpoint_every, input_noise, rollout, residual, extrapolate_root } } => {
-            train_cli::walknet(&data, &size, (residual, extrapolate_root), steps, batch, lr, &out, checkpoint_every, (input_noise, rollout))
+        Command::Train { net: TrainCommand::Walknet { data, size, steps, batch, lr, out, checkpoint_every, input_noise, rollout, foot_weight, contact_weight, residual, extrapolate_root } } => {
+            train_cli::walknet(&data, &size, (residual, extrapolate_root), steps, batch, lr, &out, checkpoint_every, (input_noise, rollout, foot_weight, contact_weight))
         }
         Command::Data { command: DataCommand::Body { glb, map, output } } => {
             let map: std::collections::HashMap<String, String> = match std::fs::read_to_string(&map)

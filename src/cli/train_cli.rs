@@ -131,7 +131,8 @@ impl Training for WalkNetRun<'_> {
     fn validate(&mut self) -> candle_core::Result<(String, String)> {
         let v = self.0.validate(self.1)?;
         let r = self.0.validate_rollout(self.1)?;
-        Ok((format!("{v},{r}"), format!("validation {v:.4}, after {} own frames {r:.4}", crate::train::walknet::VALIDATION_ROLLOUT)))
+        let s = self.0.validate_planted_slide(self.1)?;
+        Ok((format!("{v},{r},{s}"), format!("validation {v:.4}, after {} own frames {r:.4}, planted feet slide {s:.2} cm", crate::train::walknet::VALIDATION_ROLLOUT)))
     }
     fn checkpoint(&self, dir: &Path) -> candle_core::Result<()> {
         self.0.checkpoint(dir)
@@ -139,7 +140,7 @@ impl Training for WalkNetRun<'_> {
 }
 
 #[allow(clippy::too_many_arguments)]
-pub fn walknet(data: &Path, size: &str, (residual, extrapolate_root): (bool, bool), steps: u64, batch: usize, lr: f64, out: &Path, checkpoint_every: u64, (input_noise, rollout): (f32, usize)) -> ExitCode {
+pub fn walknet(data: &Path, size: &str, (residual, extrapolate_root): (bool, bool), steps: u64, batch: usize, lr: f64, out: &Path, checkpoint_every: u64, (input_noise, rollout, foot_weight, contact_weight): (f32, usize, f32, f32)) -> ExitCode {
     use crate::nets::walknet::WalkNetConfig;
     use crate::train::walknet::{Options, Trainer};
     let config = match size {
@@ -153,7 +154,7 @@ pub fn walknet(data: &Path, size: &str, (residual, extrapolate_root): (bool, boo
         Ok(d) => d,
         Err(e) => return fail(e),
     };
-    let opts = Options { config, steps, batch, lr, dir: out.to_path_buf(), checkpoint_every, validate_every: checkpoint_every, seed: 7, input_noise, rollout };
+    let opts = Options { config, steps, batch, lr, dir: out.to_path_buf(), checkpoint_every, validate_every: checkpoint_every, seed: 7, input_noise, rollout, foot_weight, contact_weight };
     match Trainer::new(&opts, &ds) {
         Ok(t) => drive(&mut WalkNetRun(t, &ds), steps, checkpoint_every, out),
         Err(e) => fail(e),

@@ -2,6 +2,7 @@
 //! from the last checkpoint, so a long run can be stopped and continued later.
 
 pub mod common;
+pub mod feet;
 pub mod prior;
 pub mod transnet;
 pub mod walknet;

@@ -15,6 +15,7 @@ use crate::motion::features::{decode, decode_frame, encode, encode_frame, FEATUR
 use crate::motion::Motion;
 use crate::nets::adam::Adam;
 use crate::nets::walknet::{WalkNet, WalkNetConfig};
+use super::feet::FootLoss;
 use candle_core::{Device, Result, Tensor};
 use candle_nn::VarMap;
 use serde::{Deserialize, Serialize};
@@ -35,6 +36,10 @@ pub struct Options {
     /// Most frames of the network's own output fed back before the loss (0: teacher forcing
     /// only); see [`Trainer::step`].
     pub rollout: usize,
+    /// Weights of the foot terms (see [`super::feet`]): the foot joints' positions and the
+    /// planted feet's slide, both in m², added to the feature loss. 0 and 0: the paper's loss.
+    pub foot_weight: f32,
+    pub contact_weight: f32,
 }
 
 /// Frames after the last input frame that a training goal may lie: 10–60, i.e. ≈ 0.4–2.6 m
@@ -62,6 +67,15 @@ pub struct State {
     /// The last validation loss after [`VALIDATION_ROLLOUT`] frames of the network's own.
     #[serde(default)]
     pub val_rollout_loss: Option<f32>,
+    /// Weights of the foot terms this run trains with (see [`Options::foot_weight`]).
+    #[serde(default)]
+    pub foot_weight: f32,
+    #[serde(default)]
+    pub contact_weight: f32,
+    /// The last validation slide of the data's planted foot joints, as predicted: the root
+    /// mean square of their step from the frame before, cm (see [`super::feet`]).
+    #[serde(default)]
+    pub val_planted_slide_cm: Option<f32>,
 }
 
 /// Frames the network generates itself in [`Trainer::validate_rollout`].
@@ -75,6 +89,14 @@ fn clip_end() -> String {
     "clip-end".into()
 }
 
+/// Training windows: the network's input, the frame its first prediction follows on screen
+/// (`[b, 1, 219]`), and the data's next K frames.
+struct Batch {
+    input: Tensor,
+    reference: Tensor,
+    target: Tensor,
+}
+
 pub struct Trainer {
     pub net: WalkNet,
     pub varmap: VarMap,
@@ -84,6 +106,8 @@ pub struct Trainer {
     device: Device,
     input_noise: f32,
     weights: Tensor,
+    /// Built once the normalization is known; also measures validation's planted slide.
+    feet: Option<FootLoss>,
     /// Normalization of the features, measured on goal-canonicalized training windows when a
     /// run starts (the cache's own statistics are of clips canonicalized to their end, whose
     /// root positions span the whole clip), then kept in the checkpoint.
@@ -135,7 +159,7 @@ impl Trainer {
         let mut varmap = VarMap::new();
         let net = WalkNet::new(opts.config, crate::nets::seeded::var_builder(&varmap, opts.seed, &device))?;
         let mut adam = super::common::adam_for(&varmap, opts.lr)?;
-        let mut state = State { step: 0, config: opts.config, lr: opts.lr, batch: opts.batch, train_loss: f32::NAN, val_loss: None, best_val_loss: None, goals: "goal-ahead".into(), loss: "weighted".into(), rollout: opts.rollout, val_rollout_loss: None };
+        let mut state = State { step: 0, config: opts.config, lr: opts.lr, batch: opts.batch, train_loss: f32::NAN, val_loss: None, best_val_loss: None, goals: "goal-ahead".into(), loss: "weighted".into(), rollout: opts.rollout, val_rollout_loss: None, foot_weight: opts.foot_weight, contact_weight: opts.contact_weight, val_planted_slide_cm: None };
         let mut stats = None;
         if let Some(saved) = super::common::saved_state::<State>(&opts.dir)? {
             if saved.config != opts.config {
@@ -143,7 +167,7 @@ impl Trainer {
             }
             super::common::load_weights(&opts.dir, &mut varmap, &mut adam, saved.step)?;
             stats = Some(candle_core::safetensors::load(opts.dir.join("stats.safetensors"), &device)?);
-            state = State { lr: opts.lr, batch: opts.batch, rollout: opts.rollout, ..saved };
+            state = State { lr: opts.lr, batch: opts.batch, rollout: opts.rollout, foot_weight: opts.foot_weight, contact_weight: opts.contact_weight, ..saved };
             if state.goals != "goal-ahead" || state.loss != "weighted" {
                 // Validation changes meaning with the goals and the loss; the old best is
                 // not comparable.
@@ -154,7 +178,7 @@ impl Trainer {
         }
         adam.lr = opts.lr;
         let rng = opts.seed.max(1) ^ (state.step.wrapping_mul(0x9E37_79B9_7F4A_7C15)).max(1);
-        let mut t = Trainer { net, varmap, adam, rng, state, device: device.clone(), input_noise: opts.input_noise, mean: vec![0.0; FEATURES], std: vec![1.0; FEATURES], weights: loss_weights(opts.config.frames, &device)? };
+        let mut t = Trainer { net, varmap, adam, rng, state, device: device.clone(), input_noise: opts.input_noise, mean: vec![0.0; FEATURES], std: vec![1.0; FEATURES], weights: loss_weights(opts.config.frames, &device)?, feet: None };
         match stats {
             Some(s) => {
                 t.mean = s["mean"].to_vec1()?;
@@ -162,6 +186,7 @@ impl Trainer {
             }
             None => t.measure_statistics(ds),
         }
+        t.feet = Some(FootLoss::new(&t.mean, &t.std, opts.config.frames, &device)?);
         Ok(t)
     }
 
@@ -225,6 +250,11 @@ impl Trainer {
     /// A batch of random training windows: (input, target), each `[batch, K, 219]`, the
     /// input after `rollout` frames of the network's own (see [`Trainer::step`]).
     pub fn batch(&mut self, ds: &Dataset, batch: usize, rollout: usize) -> Result<(Tensor, Tensor)> {
+        let b = self.batch_with_reference(ds, batch, rollout)?;
+        Ok((b.input, b.target))
+    }
+
+    fn batch_with_reference(&mut self, ds: &Dataset, batch: usize, rollout: usize) -> Result<Batch> {
         let k = self.state.config.frames;
         let len = 2 * k + rollout;
         let train: Vec<usize> = (0..ds.clips()).filter(|&c| !ds.validation[c] && ds.clip(c).len() > len).collect();
@@ -244,12 +274,17 @@ impl Trainer {
             }
         }
         let t = Tensor::from_vec(data, (batch, len, FEATURES), &self.device)?;
-        let mut input = t.narrow(1, 0, k)?;
+        let clean = t.narrow(1, 0, k)?;
+        let mut input = clean.clone();
         if self.input_noise > 0.0 {
             let noise: Vec<f32> = (0..batch * k * FEATURES).map(|_| self.gaussian() * self.input_noise).collect();
             input = (input + Tensor::from_vec(noise, (batch, k, FEATURES), &self.device)?)?;
         }
-        Ok((self.roll_out(&input, rollout)?, t.narrow(1, k + rollout, k)?))
+        let input = self.roll_out(&input, rollout)?;
+        // The frame the first prediction follows on screen: the network's own after a
+        // rollout, else the data's (the noise only asks the network to pull back to it).
+        let reference = if rollout > 0 { input.narrow(1, k - 1, 1)? } else { clean.narrow(1, k - 1, 1)? };
+        Ok(Batch { input, reference, target: t.narrow(1, k + rollout, k)? })
     }
 
     /// `frames` steps of generation as the engine runs it: the network reads the last K
@@ -274,7 +309,27 @@ impl Trainer {
 
     /// Weighted L2 on normalized features (see [`loss_weights`]).
     pub fn loss(&self, input: &Tensor, target: &Tensor) -> Result<Tensor> {
-        (self.net.forward(input)? - target)?.sqr()?.broadcast_mul(&self.weights)?.mean_all()
+        self.feature_loss(&self.net.forward(input)?, target)
+    }
+
+    fn feature_loss(&self, prediction: &Tensor, target: &Tensor) -> Result<Tensor> {
+        (prediction - target)?.sqr()?.broadcast_mul(&self.weights)?.mean_all()
+    }
+
+    /// The training loss: the feature loss plus the weighted foot terms (see [`super::feet`]).
+    fn total_loss(&self, b: &Batch) -> Result<Tensor> {
+        let prediction = self.net.forward(&b.input)?;
+        let mut loss = self.feature_loss(&prediction, &b.target)?;
+        let (fw, cw) = (self.state.foot_weight, self.state.contact_weight);
+        if fw > 0.0 || cw > 0.0 {
+            let t = self.foot_loss().terms(&b.reference, &prediction, &b.target)?;
+            loss = ((loss + (t.position * fw as f64)?)? + (t.contact * cw as f64)?)?;
+        }
+        Ok(loss)
+    }
+
+    fn foot_loss(&self) -> &FootLoss {
+        self.feet.as_ref().expect("Trainer::new builds the foot loss")
     }
 
     /// One step; returns the loss and how many variables received a gradient.
@@ -285,8 +340,8 @@ impl Trainer {
     /// at run time their errors compound over a long walk.
     pub fn step(&mut self, ds: &Dataset) -> Result<(f32, usize)> {
         let r = if self.state.rollout == 0 { 0 } else { (next(&mut self.rng) % (self.state.rollout as u64 + 1)) as usize };
-        let (x, y) = self.batch(ds, self.state.batch, r)?;
-        let loss = self.loss(&x, &y)?;
+        let b = self.batch_with_reference(ds, self.state.batch, r)?;
+        let loss = self.total_loss(&b)?;
         let touched = self.adam.backward_step(&loss)?;
         self.state.step = self.adam.step;
         let l = loss.to_scalar::<f32>()?;
@@ -313,7 +368,32 @@ impl Trainer {
         Ok(v)
     }
 
-    fn validation_loss(&self, ds: &Dataset, rollout: usize) -> Result<f32> {
+    /// How far the data's planted foot joints slide in the prediction on the validation
+    /// windows (teacher forced): the root mean square of their step per frame, cm. Recorded in
+    /// the state; the foot terms aim at it.
+    pub fn validate_planted_slide(&mut self, ds: &Dataset) -> Result<f32> {
+        let k = self.state.config.frames;
+        let mut sum = 0.0f64;
+        let mut n = 0usize;
+        for chunk in self.validation_windows(ds, 0).chunks(64) {
+            let mut data = Vec::new();
+            for &(c, s, g) in chunk {
+                self.window(ds, c, (s, 2 * k), g, &mut data);
+            }
+            let t = Tensor::from_vec(data, (chunk.len(), 2 * k, FEATURES), &self.device)?;
+            let (x, y) = (t.narrow(1, 0, k)?, t.narrow(1, k, k)?);
+            let terms = self.foot_loss().terms(&x, &self.net.forward(&x)?, &y)?;
+            sum += terms.contact.to_scalar::<f32>()? as f64 * chunk.len() as f64;
+            n += chunk.len();
+        }
+        let v = if n == 0 { f32::NAN } else { ((sum / n as f64).sqrt() * 100.0) as f32 };
+        self.state.val_planted_slide_cm = Some(v);
+        Ok(v)
+    }
+
+    /// Fixed validation windows (clip, start, goal frame): one every K frames of each
+    /// validation clip, the goal 35 frames past the input half (the middle of [`GOAL_AHEAD`]).
+    fn validation_windows(&self, ds: &Dataset, rollout: usize) -> Vec<(usize, usize, usize)> {
         let k = self.state.config.frames;
         let len = 2 * k + rollout;
         let mut windows = Vec::new();
@@ -325,6 +405,13 @@ impl Trainer {
                 s += k;
             }
         }
+        windows
+    }
+
+    fn validation_loss(&self, ds: &Dataset, rollout: usize) -> Result<f32> {
+        let k = self.state.config.frames;
+        let len = 2 * k + rollout;
+        let windows = self.validation_windows(ds, rollout);
         if windows.is_empty() {
             return Ok(f32::NAN);
         }
