@@ -7,7 +7,7 @@ fn main() {
     let dir = std::path::PathBuf::from(std::env::args().nth(1).expect("checkpoint dir"));
     let state: State = serde_json::from_str(&std::fs::read_to_string(dir.join("state.json")).unwrap()).unwrap();
     let ds = Dataset::load(std::path::Path::new("data/walk.safetensors")).unwrap();
-    let opts = Options { config: state.config, steps: 0, batch: 64, lr: 0.0, dir: dir.clone(), checkpoint_every: 1, validate_every: 1, seed: 5, input_noise: 0.0, rollout: 0 };
+    let opts = Options { config: state.config, steps: 0, batch: 64, lr: 0.0, dir: dir.clone(), checkpoint_every: 1, validate_every: 1, seed: 5, input_noise: 0.0, rollout: 0, foot_weight: 0.0, contact_weight: 0.0 };
     let mut t = Trainer::new(&opts, &ds).unwrap();
     let (x, y) = t.batch(&ds, 64, 0).unwrap();
     let p = t.net.forward(&x).unwrap();
