@@ -79,6 +79,8 @@ fn scene_walks(model: &WalkModel, name: &str, scene: &Scene, paths: usize, rng: 
         if a.distance(b) < 4.0 {
             continue;
         }
+        // Where `start at` would put the body (the end moves the same way in the planner).
+        let a = nav::search::standing_spot(&grid, a);
         let Ok(w) = nav::plan_walk(&grid, scene, a, &[], &Destination::Point(b), |_, _| None) else { continue };
         let goals = &w.route.goals;
         let facing = (w.route.points[1] - w.route.points[0]).with_y(0.0).normalize_or(goals[0].tangent);

@@ -82,9 +82,34 @@ fn paths_across_the_small_house_keep_the_body_radius_from_everything() {
         for b in &places[i + 1..] {
             let w = walk(&scene, &grid, *a, *b);
             assert_path_is_free(&scene, &grid, &w.route.points);
-            assert_eq!(w.end, *b, "the walk ends at its target");
+            // At its target, or a few centimetres off it where that gives the hands room.
+            let off = w.end.distance(*b);
+            assert!(off == 0.0 || (off <= nav::search::STANDING_NUDGE + 1e-4 && grid.clearance_at(w.end) >= grid.config.standing_clearance), "the walk to {b} ends at {}", w.end);
         }
     }
+}
+
+#[test]
+fn a_walk_to_a_point_beside_a_wall_ends_a_few_centimetres_off_it_where_the_hands_clear() {
+    let scene = choreo::scene::embedded::small_house(None).unwrap();
+    let grid = Grid::build(&scene, NavConfig::default());
+    let from = free_near(&grid, scene.floor_point(3.0, -0.5));
+    let need = grid.config.standing_clearance;
+    // Walkable points where the shoulders fit but the hands would not: every 40th such cell.
+    let tight: Vec<Vec3> = grid.free_cells().filter(|c| grid.clearance_of(*c) < need).map(|c| grid.center(c)).step_by(40).collect();
+    assert!(tight.len() > 10, "the house has tight spots ({})", tight.len());
+    let mut moved = 0;
+    for to in tight {
+        let Ok(w) = nav::plan_walk(&grid, &scene, from, &[], &Destination::Point(to), |_, _| None) else { continue };
+        let off = w.end.distance(to);
+        assert!(off <= nav::search::STANDING_NUDGE + 1e-4, "{to}: the end moved {off:.3} m");
+        if off > 0.0 {
+            moved += 1;
+            assert!(clearance(&scene, w.end) >= need - 1e-3, "{to}: moved to {} with {:.3} m of room", w.end, clearance(&scene, w.end));
+        }
+        assert_path_is_free(&scene, &grid, &w.route.points);
+    }
+    assert!(moved > 5, "tight ends with room nearby move ({moved})");
 }
 
 #[test]

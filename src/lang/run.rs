@@ -183,7 +183,8 @@ impl<'c, 's> Run<'c, 's> {
                 .at(at.span(), "inside furniture, too close to it, or off the floor")
                 .help(format!("start at least {:.2} m from furniture and walls, on the floor", self.grid.config.body_radius))
         })?;
-        let pos = if object.is_some() { self.grid.center(cell) } else { pos };
+        // A point a few centimetres from a wall moves off it, as a walk's end does.
+        let pos = if object.is_some() { self.grid.center(cell) } else { nav::search::standing_spot(self.grid, pos) };
         let mut dir = match facing {
             Some(f) => Some(self.direction(f, pos)?),
             None => object.map(|o| (pos - surfaces::nearest_footprint_point(self.scene, o, pos)).with_y(0.0).normalize_or(Vec3::Z)),

@@ -17,11 +17,18 @@ pub struct NavConfig {
     /// The clearance a path keeps where there is room for it: a walker's hands swing out past
     /// its shoulders, and it rounds corners. Narrow passages still pass at `body_radius`.
     pub comfort_clearance: f32,
+    /// The clearance a walk's two ends get where a few centimetres of moving buys it
+    /// ([`crate::nav::search::standing_spot`]): the shoulders keep `body_radius`, but the hands
+    /// hang and swing past them. Over the Bandai walking clips the joint farthest across the
+    /// heading is 0.30 m out in half the frames (`examples/body_extent.rs`); walks started or
+    /// ended in the tightest free cells (0.22–0.28 m) put a hand or an ankle into the wall
+    /// beside them. Passages keep `body_radius`: raising it closes doors of the small house.
+    pub standing_clearance: f32,
 }
 
 impl Default for NavConfig {
     fn default() -> Self {
-        NavConfig { cell: 0.05, body_radius: 0.22, goal_spacing: 1.0, comfort_clearance: 0.45 }
+        NavConfig { cell: 0.05, body_radius: 0.22, goal_spacing: 1.0, comfort_clearance: 0.45, standing_clearance: 0.30 }
     }
 }
 

@@ -18,7 +18,8 @@ pub struct Walk {
     pub end: Vec3,
 }
 
-/// Plan a walk from `from` to `to`, through `via` points in order.
+/// Plan a walk from `from` to `to`, through `via` points in order. A point destination is
+/// moved a few centimetres where that gives the body standing room ([`search::standing_spot`]).
 pub fn plan_walk(grid: &Grid, scene: &Scene, from: Vec3, via: &[Vec3], to: &Destination, end_facing: impl Fn(Vec3, Option<usize>) -> Option<Vec3>) -> Result<Walk, (usize, NavError)> {
     let mut points: Vec<Vec3> = vec![from];
     let mut cur = from;
@@ -28,6 +29,14 @@ pub fn plan_walk(grid: &Grid, scene: &Scene, from: Vec3, via: &[Vec3], to: &Dest
         cur = *leg.last().unwrap_or(v);
         points.extend(leg);
     }
+    let roomy;
+    let to = match to {
+        Destination::Point(p) => {
+            roomy = Destination::Point(search::standing_spot(grid, *p));
+            &roomy
+        }
+        other => other,
+    };
     let cells = search::search(grid, scene, cur, to).map_err(|e| (via.len(), e))?;
     let target = match to {
         Destination::Point(p) | Destination::Around(p, _) => *p,

@@ -71,6 +71,35 @@ pub fn nearest_free(grid: &Grid, p: Vec3, radius: f32) -> Option<Cell> {
     best.map(|b| b.1)
 }
 
+/// Farthest a walk's end or start is moved to give the body standing room.
+pub const STANDING_NUDGE: f32 = 0.12;
+
+/// Where a body asked to stand at `p` stands: `p` itself where it has the grid's
+/// `standing_clearance`, else the nearest point that has it within [`STANDING_NUDGE`], else
+/// `p` (a tight spot stays tight rather than move far from where the script said).
+pub fn standing_spot(grid: &Grid, p: Vec3) -> Vec3 {
+    let need = grid.config.standing_clearance;
+    if grid.clearance_at(p) >= need {
+        return p;
+    }
+    let c = grid.cell_of(p);
+    let r = (STANDING_NUDGE / grid.config.cell).ceil() as i32;
+    let mut best: Option<(f32, Vec3)> = None;
+    for di in -r..=r {
+        for dj in -r..=r {
+            let q = (c.0 + di, c.1 + dj);
+            if grid.is_free(q) && grid.clearance_of(q) >= need {
+                let at = grid.center(q).with_y(p.y);
+                let d = at.distance(p);
+                if d <= STANDING_NUDGE && best.is_none_or(|b| d < b.0) {
+                    best = Some((d, at));
+                }
+            }
+        }
+    }
+    best.map_or(p, |b| b.1)
+}
+
 pub fn search(grid: &Grid, scene: &Scene, from: Vec3, to: &Destination) -> Result<CellPath, NavError> {
     let start = nearest_free(grid, from, 1.0).ok_or(NavError::StartBlocked { at: from })?;
     let cell = grid.config.cell;
