@@ -2,7 +2,8 @@
 //! transition frames (paper §4.3, right-toe vertex and toe joint), each anchor's keypoint error
 //! over its hold frames, the pelvis and feet while sitting, the joint-speed jump at every join
 //! between phases, the walks' pace, and the real-time factor. `NOLOCK=1` runs without the foot
-//! contact pass; `WALKS=1` prints each walk's pace second by second.
+//! contact pass; `WALKS=1` prints each walk's pace second by second; `WALKNET=DIR` walks with a
+//! WalkNet checkpoint instead of the shipped weights.
 //! `cargo run --release --example chain_metrics -- [TRANSNET_DIR] [--hall SEED] [SCRIPT ...]`
 //! (default: the shipped TransNet, and the example scripts with actions in `scripts/`; with
 //! `--hall`, the scripts run in the generated Kenney hall of `common/room.rs`).
@@ -42,7 +43,8 @@ fn main() {
     if scripts.is_empty() {
         scripts = ["demo", "grab_three_heights", "long_chain", "afternoon"].iter().map(|s| format!("scripts/{s}.choreo")).collect();
     }
-    let models = Models { walk: WalkModel::shipped().unwrap(), trans: Some(dir.map_or_else(TransModel::shipped, |d| TransModel::load(Path::new(&d))).unwrap()) };
+    let walk = std::env::var("WALKNET").map_or_else(|_| WalkModel::shipped(), |d| WalkModel::load(Path::new(&d))).unwrap();
+    let models = Models { walk, trans: Some(dir.map_or_else(TransModel::shipped, |d| TransModel::load(Path::new(&d))).unwrap()) };
     let skel = Skeleton::get();
     let mesh = BodyMesh::get();
     let toe = choreo::eval::right_toe_vertex(mesh);

@@ -32,6 +32,8 @@ fn main() {
         println!("root error frame {f}: {:.2} cm", e * 100.0);
     }
     let st: f32 = (0..64).map(|b| ((dx[b][29][0] - dy[b][0][0]).powi(2) + (dx[b][29][2] - dy[b][0][2]).powi(2)).sqrt()).sum::<f32>() / 64.0;
-    println!("true root step input→frame 0: {:.2} cm; root std {:?}", st * 100.0, &sd[..3]);
+    let ps: f32 = (0..64).map(|b| ((dx[b][29][0] - dp[b][0][0]).powi(2) + (dx[b][29][2] - dp[b][0][2]).powi(2)).sqrt()).sum::<f32>() / 64.0;
+    let span = |d: &Vec<Vec<Vec<f32>>>| (0..64).map(|b| ((d[b][29][0] - d[b][0][0]).powi(2) + (d[b][29][2] - d[b][0][2]).powi(2)).sqrt()).sum::<f32>() / 64.0;
+    println!("root step input→frame 0: data {:.2} cm, predicted {:.2} cm; root travel over the 30 forecast frames: data {:.1} cm, predicted {:.1} cm", st * 100.0, ps * 100.0, span(&dy) * 100.0, span(&dp) * 100.0);
     let _ = &mut t;
 }

@@ -17,10 +17,21 @@ fn main() {
     training.insert("batch".into(), state.batch.to_string());
     training.insert("learning rate".into(), format!("{:e}", state.lr));
     training.insert("goals".into(), state.goals.clone());
-    training.insert("loss".into(), "L2 on normalized features, all K output frames".into());
+    let feet = if state.foot_weight > 0.0 || state.contact_weight > 0.0 {
+        format!("; plus foot terms (train::feet): {} × foot joints' positions (m²), {} × planted feet's slide (m²/frame)", state.foot_weight, state.contact_weight)
+    } else {
+        String::new()
+    };
+    training.insert("loss".into(), format!("weighted L2 on normalized features (train::walknet::loss_weights), all K output frames{feet}"));
+    if let Some(s) = state.val_planted_slide_cm {
+        training.insert("validation planted slide".into(), format!("{s:.2} cm/frame (RMS)"));
+    }
+    if let Some(r) = state.val_rollout_loss {
+        training.insert("validation loss after 10 own frames".into(), format!("{r:.4}"));
+    }
     training.insert("train loss".into(), format!("{:.4}", state.train_loss));
     training.insert("validation loss".into(), state.val_loss.map_or("-".into(), |v| format!("{v:.4}")));
-    training.insert("command".into(), format!("choreo data build && choreo train walknet --size small --steps {} --out {}", state.step, dir.display()));
+    training.insert("command".into(), format!("choreo data build && choreo train walknet --size small --steps {} --out {}{}", state.step, dir.display(), if feet.is_empty() { String::new() } else { format!(" --foot-weight {} --contact-weight {} (fine-tuned from step 15,000 of checkpoints/walknet, lr {:e})", state.foot_weight, state.contact_weight, state.lr) }));
     let card = ModelCard {
         name: "WalkNet (choreo, small)".into(),
         config: state.config,

@@ -19,6 +19,21 @@ fn start_at_a_point_with_a_facing_uses_the_scene_files_own_axes() {
 }
 
 #[test]
+fn start_at_a_point_just_off_a_wall_moves_a_few_centimetres_to_give_the_hands_room() {
+    let scene = choreo::scene::embedded::small_house(None).unwrap();
+    let grid = choreo::nav::Grid::build(&scene, choreo::nav::NavConfig::default());
+    let need = grid.config.standing_clearance;
+    // A walkable point where the shoulders fit but the hands would not, with room nearby.
+    let tight = grid.free_cells().map(|c| grid.center(c)).find(|p| grid.clearance_at(*p) < need && choreo::nav::search::standing_spot(&grid, *p) != *p).expect("a tight spot");
+    // The house is Z-up: world (x, z) is file (x, -z).
+    let (plan, _) = compile_plan(&format!("start at ({}, {})\nwait 1s", tight.x, -tight.z));
+    let start = v(plan.start.position);
+    let moved = start.distance(tight);
+    assert!(moved > 0.0 && moved <= choreo::nav::search::STANDING_NUDGE + 1e-3, "moved {moved:.3} m");
+    assert!(grid.clearance_at(start) >= need, "{:.3} m of room", grid.clearance_at(start));
+}
+
+#[test]
 fn start_at_an_object_starts_on_free_floor_next_to_it() {
     let (plan, scene) = compile_plan("start at door\nwait 1s");
     let p = v(plan.start.position);
