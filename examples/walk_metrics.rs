@@ -2,7 +2,7 @@
 //! generated hall (`common/room.rs`), and a 200 m loop. Each `--seed` draws other paths (and
 //! another hall); seed 7 was used to tune the steering, seeds 3 and 42 were not looked at first.
 //!
-//! `cargo run --release --example walk_metrics -- [CHECKPOINT_DIR] [--paths N] [--seed S] [--loop-m M]`
+//! `cargo run --release --example walk_metrics -- [CHECKPOINT_DIR] [--paths N] [--seed S] [--loop-m M] [--loops N]`
 //! Environment: `BLEND`, `SWITCH`, `STRIDE`, `LOOKAHEAD`, `STEER`, `PACE_FLOOR`, `SMOOTH`, `LOCK`
 //! override the engine's parameters, `LOCK_SPEED`, `LOCK_SLIDE`, `LOCK_HEIGHT` the contact
 //! pass's, `SPACING` the distance between goals along a path; `DEBUG=1` lists the frames in
@@ -158,8 +158,9 @@ fn summary(name: &str, rows: &[Row]) {
     );
 }
 
-/// A rounded rectangle of goals 1 m apart, lap after lap, until `metres`.
-fn loop_goals(metres: f32) -> (Vec<Goal>, usize) {
+/// A rounded rectangle of goals 1 m apart, lap after lap, until `metres`, starting at the
+/// lap's goal `start`.
+fn loop_goals(metres: f32, start: usize) -> (Vec<Goal>, usize) {
     let (hw, hd, r) = (4.0f32, 2.5f32, 1.5f32);
     let mut pts = Vec::new();
     // Counter-clockwise seen from +Y, as a dense polyline: four straights, and four quarter
@@ -186,7 +187,9 @@ fn loop_goals(metres: f32) -> (Vec<Goal>, usize) {
     straight(Vec3::new(hw, 0.0, z), Vec3::new(hw, 0.0, -z), &mut pts);
     corner(x, -z, 0.0, &mut pts);
     pts.push(pts[0]);
-    let lap = choreo::nav::path::sample_goals(&pts, 1.0, None);
+    let mut lap = choreo::nav::path::sample_goals(&pts, 1.0, None);
+    let n = lap.len();
+    lap.rotate_left(start % n);
     let lap_len = choreo::nav::path::length(&pts);
     let laps = (metres / lap_len).ceil() as usize;
     let mut goals = Vec::new();
@@ -196,14 +199,20 @@ fn loop_goals(metres: f32) -> (Vec<Goal>, usize) {
     (goals, lap.len())
 }
 
-fn long_loop(model: &WalkModel, metres: f32) {
-    let (goals, per_lap) = loop_goals(metres);
+/// Skate of the first and the last minute of a loop (toe vertex, toe joint).
+struct LoopSkate {
+    first: (f32, f32),
+    last: (f32, f32),
+}
+
+fn long_loop(model: &WalkModel, metres: f32, start: usize) -> LoopSkate {
+    let (goals, per_lap) = loop_goals(metres, start);
     let start = goals.last().unwrap().position;
     let t = Instant::now();
     let (m, reached) = walk(model, start, goals[0].tangent, &goals, 0.0);
     let took = t.elapsed().as_secs_f64();
     let walked: f32 = m.root.windows(2).map(|w| w[0].with_y(0.0).distance(w[1].with_y(0.0))).sum();
-    println!("\n200 m loop: {} goals ({} laps of {per_lap}), reached {reached}; walked {walked:.0} m in {:.0} s of motion, {took:.0} s to generate", goals.len(), goals.len() / per_lap, m.duration());
+    println!("\n200 m loop starting at {start}: {} goals ({} laps of {per_lap}), reached {reached}; walked {walked:.0} m in {:.0} s of motion, {took:.0} s to generate", goals.len(), goals.len() / per_lap, m.duration());
     // Which frames belong to which goal: replay the switching rule on the motion.
     let radius = params().switch_radius;
     let mut switch_at = Vec::new();
@@ -241,17 +250,19 @@ fn long_loop(model: &WalkModel, metres: f32) {
     println!("  pace, first minute: {:.2} m/s; last minute: {:.2} m/s", pace(0, minute), pace(m.len() - minute, m.len()));
     println!("  foot skate, first minute: {:.2} cm/frame (toe vertex), {:.2} (toe joint); last minute: {:.2}, {:.2}", first.foot_skate_vertex, first.foot_skate_joint, last.foot_skate_vertex, last.foot_skate_joint);
     println!("  speed: {:.2} ms per frame, real-time ×{:.1}", took * 1e3 / m.len() as f64, m.duration() as f64 / took);
+    LoopSkate { first: (first.foot_skate_vertex, first.foot_skate_joint), last: (last.foot_skate_vertex, last.foot_skate_joint) }
 }
 
 fn main() {
     let mut args = std::env::args().skip(1);
     let mut dir = None;
-    let (mut paths, mut seed, mut loop_m) = (8usize, 2026u64, 200.0f32);
+    let (mut paths, mut seed, mut loop_m, mut loops) = (8usize, 2026u64, 200.0f32, 1usize);
     while let Some(a) = args.next() {
         match a.as_str() {
             "--paths" => paths = args.next().unwrap().parse().unwrap(),
             "--seed" => seed = args.next().unwrap().parse().unwrap(),
             "--loop-m" => loop_m = args.next().unwrap().parse().unwrap(),
+            "--loops" => loops = args.next().unwrap().parse().unwrap(),
             _ => dir = Some(a),
         }
     }
@@ -272,7 +283,17 @@ fn main() {
     summary("small house", &a);
     summary("generated hall", &b);
     if loop_m > 0.0 {
-        long_loop(&model, loop_m);
+        // A closed loop is chaotic: a rounding difference early on gives another last
+        // minute. `--loops N` walks N loops, each starting at another goal of the lap.
+        let per_lap = loop_goals(loop_m, 0).1;
+        let runs: Vec<LoopSkate> = (0..loops).map(|i| long_loop(&model, loop_m, i * per_lap / loops)).collect();
+        if loops > 1 {
+            let n = runs.len() as f32;
+            let mean = |f: &dyn Fn(&LoopSkate) -> f32| runs.iter().map(f).sum::<f32>() / n;
+            let worse = runs.iter().filter(|r| r.last.0 > r.first.0).count();
+            println!("\n{loops} loops: foot skate, first minute {:.2} / {:.2} cm/frame (toe vertex / joint), last minute {:.2} / {:.2}; last minute worse (toe vertex) in {worse} of {loops}",
+                mean(&|r| r.first.0), mean(&|r| r.first.1), mean(&|r| r.last.0), mean(&|r| r.last.1));
+        }
     }
     let _ = std::fs::remove_dir_all(&tmp);
 }
