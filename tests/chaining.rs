@@ -26,7 +26,7 @@ const SCRIPT: &str = "walk_to shelf\ngrab at 1.0m\ngrab at 1.5m for 2s\n";
 fn tiny_transnet(dir: &Path) {
     let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/mocap");
     let (ds, _) = choreo::data::dataset::build_all(&data, TransNetConfig::TINY.frames, |_, _| {}).unwrap();
-    let opts = choreo::train::transnet::Options { config: TransNetConfig::TINY, steps: 0, batch: 4, lr: 1e-3, dir: dir.to_path_buf(), checkpoint_every: 1, seed: 1, curriculum: 10, input_noise: 0.0, velocity_weight: 1.0 };
+    let opts = choreo::train::transnet::Options { config: TransNetConfig::TINY, steps: 0, batch: 4, lr: 1e-3, dir: dir.to_path_buf(), checkpoint_every: 1, seed: 1, curriculum: 10, input_noise: 0.0, velocity_weight: 1.0, foot_weight: 0.0, contact_weight: 0.0 };
     let mut t = choreo::train::transnet::Trainer::new(&opts, &ds).unwrap();
     t.step(&ds).unwrap();
     t.checkpoint(dir).unwrap();

@@ -291,6 +291,12 @@ enum TrainCommand {
         /// Weight of the loss on the infilled frames' velocities (0: per-frame L2 only).
         #[arg(long, default_value_t = 1.0)]
         velocity_weight: f32,
+        /// Weight of the infilled foot joints' positions (m², by forward kinematics).
+        #[arg(long, default_value_t = 0.0)]
+        foot_weight: f32,
+        /// Weight of the planted feet's slide over the infilled frames (m² per frame).
+        #[arg(long, default_value_t = 0.0)]
+        contact_weight: f32,
     },
     /// The pose prior on the pose cache (`choreo data poses`).
     Prior {
@@ -425,8 +431,8 @@ pub fn main() -> ExitCode {
         Command::Data { command: DataCommand::Build { dir, output } } => train_cli::build(&dir, &output),
         Command::Data { command: DataCommand::Poses { dir, output } } => train_cli::poses(&dir, &output),
         Command::Data { command: DataCommand::Transitions { dir, output } } => train_cli::transitions(&dir, &output),
-        Command::Train { net: TrainCommand::Transnet { data, size, steps, batch, lr, curriculum, out, checkpoint_every, input_noise, velocity_weight } } => {
-            train_cli::transnet(&data, &size, (steps, batch, lr, curriculum, input_noise, velocity_weight), &out, checkpoint_every)
+        Command::Train { net: TrainCommand::Transnet { data, size, steps, batch, lr, curriculum, out, checkpoint_every, input_noise, velocity_weight, foot_weight, contact_weight } } => {
+            train_cli::transnet(&data, &size, (steps, batch, lr, curriculum, input_noise, velocity_weight), (foot_weight, contact_weight), &out, checkpoint_every)
         }
         Command::Train { net: TrainCommand::Prior { data, size, steps, batch, lr, out, checkpoint_every, kl } } => train_cli::prior(&data, &size, (steps, batch, lr, kl), &out, checkpoint_every),
         Command::Train { net: TrainCommand::Walknet { data, size, steps, batch, lr, out, checkpoint_every, input_noise, rollout, foot_weight, contact_weight, residual, extrapolate_root } } => {

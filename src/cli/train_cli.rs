@@ -216,14 +216,15 @@ impl Training for TransNetRun<'_> {
     fn validate(&mut self) -> candle_core::Result<(String, String)> {
         let v = self.0.validate(self.1)?;
         let masked = self.0.masked_at(self.0.state.step);
-        Ok((format!("{masked},{},{}", v.loss, v.interpolation_loss), format!("({masked} masked); validation {:.4}, linear interpolation {:.4}", v.loss, v.interpolation_loss)))
+        let slide = v.planted_slide_cm.unwrap_or(f32::NAN);
+        Ok((format!("{masked},{},{},{slide}", v.loss, v.interpolation_loss), format!("({masked} masked); validation {:.4}, linear interpolation {:.4}, planted feet slide {slide:.2} cm", v.loss, v.interpolation_loss)))
     }
     fn checkpoint(&self, dir: &Path) -> candle_core::Result<()> {
         self.0.checkpoint(dir)
     }
 }
 
-pub fn transnet(data: &Path, size: &str, (steps, batch, lr, curriculum, input_noise, velocity_weight): (u64, usize, f64, u64, f32, f32), out: &Path, checkpoint_every: u64) -> ExitCode {
+pub fn transnet(data: &Path, size: &str, (steps, batch, lr, curriculum, input_noise, velocity_weight): (u64, usize, f64, u64, f32, f32), (foot_weight, contact_weight): (f32, f32), out: &Path, checkpoint_every: u64) -> ExitCode {
     use crate::nets::transnet::TransNetConfig;
     use crate::train::transnet::{Options, Trainer};
     let config = match size {
@@ -236,7 +237,7 @@ pub fn transnet(data: &Path, size: &str, (steps, batch, lr, curriculum, input_no
         Ok(d) => d,
         Err(e) => return fail(e),
     };
-    let opts = Options { config, steps, batch, lr, dir: out.to_path_buf(), checkpoint_every, seed: 13, curriculum, input_noise, velocity_weight };
+    let opts = Options { config, steps, batch, lr, dir: out.to_path_buf(), checkpoint_every, seed: 13, curriculum, input_noise, velocity_weight, foot_weight, contact_weight };
     match Trainer::new(&opts, &ds) {
         Ok(t) => drive(&mut TransNetRun(t, &ds), steps, checkpoint_every, out),
         Err(e) => fail(e),

@@ -1,4 +1,5 @@
-//! Foot terms of WalkNet's loss: where the feet are, and that a planted foot stays put.
+//! Foot terms of WalkNet's and TransNet's losses: where the feet are, and that a planted foot
+//! stays put.
 //!
 //! The feature loss judges rotations joint by joint, so small errors in the hip, knee and ankle
 //! add up at the toe: the raw network's toes slide while the data's are planted, and skim the
@@ -11,6 +12,9 @@
 //! - **contact**: where the data's foot joint moves under [`PLANTED_STEP`] a frame, the
 //!   predicted joint's squared horizontal step from the frame before, the first predicted frame
 //!   measured from the last input frame: the step the engine actually shows.
+//!
+//! For TransNet ([`FootLoss::masked_terms`]) the same two terms cover the infilled frames, and
+//! the steps into and out of them from the given frames.
 
 use crate::body::Skeleton;
 use crate::motion::features::FEATURES;
@@ -83,6 +87,31 @@ impl FootLoss {
     }
 }
 
+impl FootLoss {
+    /// Both terms for an infilling: `prediction` `[b, M, 219]` of the frames `mask` (`[1, M, 1]`,
+    /// 1 on infilled frames) marks, the others given as in `target`. Position is judged on the
+    /// infilled frames; a step counts when either of its frames is infilled, so the steps into
+    /// and out of the given frames are judged too.
+    pub fn masked_terms(&self, prediction: &Tensor, target: &Tensor, mask: &Tensor) -> Result<FootTerms> {
+        let (b, m, _) = prediction.dims3()?;
+        let shown = (prediction.broadcast_mul(mask)? + target.broadcast_mul(&mask.affine(-1.0, 1.0)?)?)?;
+        let (predicted, truth) = (self.feet(&shown)?, self.feet(target)?.detach());
+        let frames = mask.unsqueeze(3)?;
+        let joints = FOOT_JOINTS.len() as f64;
+        let infilled = (mask.sum_all()?.to_scalar::<f32>()? as f64 * b as f64 * joints).max(1.0);
+        let position = ((&predicted - &truth)?.sqr()?.sum(D::Minus1)?.unsqueeze(3)?.broadcast_mul(&frames)?.sum_all()? / infilled)?;
+        let horizontal = |p: &Tensor| -> Result<Tensor> {
+            let step = (p.narrow(1, 1, m - 1)? - p.narrow(1, 0, m - 1)?)?;
+            Ok((step.narrow(3, 0, 1)?.sqr()? + step.narrow(3, 2, 1)?.sqr()?)?)
+        };
+        let involved = frames.narrow(1, 1, m - 1)?.maximum(&frames.narrow(1, 0, m - 1)?)?;
+        let planted = horizontal(&truth)?.lt(PLANTED_STEP * PLANTED_STEP)?.to_dtype(DType::F32)?.broadcast_mul(&involved)?;
+        let count = (planted.sum_all()? + 1.0)?;
+        let contact = (horizontal(&predicted)? * &planted)?.sum_all()?.div(&count)?;
+        Ok(FootTerms { position, contact })
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -125,6 +154,26 @@ mod tests {
         // 8 planted joint-frames of 0.05² each, over 8 + 1.
         assert!((contact - 8.0 * 0.0025 / 9.0).abs() < 1e-6, "{contact}");
         assert!(t.position.to_scalar::<f32>().unwrap() > 0.0);
+    }
+
+    #[test]
+    fn an_infilling_is_judged_on_its_infilled_frames_and_the_steps_into_and_out_of_them() {
+        let still = frames(&[Vec3::new(0.0, 0.9, 0.0); 4]);
+        let mask = Tensor::from_vec(vec![0.0f32, 1.0, 1.0, 0.0], (1, 4, 1), &Device::Cpu).unwrap();
+        let l = loss(4);
+        let same = l.masked_terms(&still, &still, &mask).unwrap();
+        assert_eq!(same.contact.to_scalar::<f32>().unwrap(), 0.0);
+        // The prediction glides 5 cm on the infilled frames and is far off on the given ones,
+        // which the given frames replace.
+        let off = frames(&[Vec3::new(3.0, 0.9, 0.0), Vec3::new(0.0, 0.9, 0.05), Vec3::new(0.0, 0.9, 0.10), Vec3::new(3.0, 0.9, 0.0)]);
+        let t = l.masked_terms(&off, &still, &mask).unwrap();
+        // Steps 0→1, 1→2, 2→3 of 0.05, 0.05, 0.10 m for each of the 4 joints, over 12 + 1.
+        let contact = t.contact.to_scalar::<f32>().unwrap();
+        let want = 4.0 * (0.0025 + 0.0025 + 0.01) / 13.0;
+        assert!((contact - want).abs() < 1e-5, "{contact} against {want}");
+        // Positions: 0.05² and 0.10² over the two infilled frames.
+        let position = t.position.to_scalar::<f32>().unwrap();
+        assert!((position - (0.0025 + 0.01) / 2.0).abs() < 1e-5, "{position}");
     }
 
     #[test]

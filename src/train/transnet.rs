@@ -19,6 +19,7 @@
 //! clips weighted 20×, every other clip that is not walking 3×, walking 1×.
 
 use super::common::{save_checkpoint, Rng};
+use super::feet::FootLoss;
 use crate::data::dataset::{is_sitting, Dataset};
 use crate::motion::canonical::Canonical;
 use crate::motion::features::{decode, decode_frame, encode, FEATURES};
@@ -47,6 +48,9 @@ pub struct Options {
     pub input_noise: f32,
     /// Weight of the velocity term (module doc); 0: per-frame L2 only.
     pub velocity_weight: f32,
+    /// Weights of the foot terms on the infilled frames (see [`super::feet`]); 0 and 0: none.
+    pub foot_weight: f32,
+    pub contact_weight: f32,
 }
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -59,6 +63,10 @@ pub struct State {
     /// Runs from before the velocity term have none.
     #[serde(default)]
     pub velocity_weight: f32,
+    #[serde(default)]
+    pub foot_weight: f32,
+    #[serde(default)]
+    pub contact_weight: f32,
     /// The per-frame L2 on the masked frames (without the velocity term, so that it stays
     /// comparable across runs).
     pub train_loss: f32,
@@ -71,6 +79,10 @@ pub struct Validation {
     pub loss: f32,
     /// The same loss for linear interpolation between the last seed frame and the anchor.
     pub interpolation_loss: f32,
+    /// How far the data's planted foot joints slide in the infilling: the root mean square
+    /// of their step per frame, cm (see [`super::feet`]).
+    #[serde(default)]
+    pub planted_slide_cm: Option<f32>,
 }
 
 pub struct Trainer {
@@ -86,6 +98,8 @@ pub struct Trainer {
     input_noise: f32,
     /// Training windows as (clip, cumulative weight), for weighted sampling.
     windows: Vec<(usize, f64)>,
+    /// Built once the normalization is known.
+    feet: Option<FootLoss>,
 }
 
 fn clip_weight(name: &str) -> f64 {
@@ -104,7 +118,7 @@ impl Trainer {
         let mut varmap = VarMap::new();
         let net = TransNet::new(opts.config, crate::nets::seeded::var_builder(&varmap, opts.seed, &device))?;
         let mut adam = super::common::adam_for(&varmap, opts.lr)?;
-        let mut state = State { step: 0, config: opts.config, lr: opts.lr, batch: opts.batch, curriculum: opts.curriculum, velocity_weight: opts.velocity_weight, train_loss: f32::NAN, validation: None };
+        let mut state = State { step: 0, config: opts.config, lr: opts.lr, batch: opts.batch, curriculum: opts.curriculum, velocity_weight: opts.velocity_weight, foot_weight: opts.foot_weight, contact_weight: opts.contact_weight, train_loss: f32::NAN, validation: None };
         let mut stats = None;
         if let Some(saved) = super::common::saved_state::<State>(&opts.dir)? {
             if saved.config != opts.config {
@@ -112,7 +126,7 @@ impl Trainer {
             }
             super::common::load_weights(&opts.dir, &mut varmap, &mut adam, saved.step)?;
             stats = Some(candle_core::safetensors::load(opts.dir.join("stats.safetensors"), &device)?);
-            state = State { lr: opts.lr, batch: opts.batch, curriculum: opts.curriculum, velocity_weight: opts.velocity_weight, ..saved };
+            state = State { lr: opts.lr, batch: opts.batch, curriculum: opts.curriculum, velocity_weight: opts.velocity_weight, foot_weight: opts.foot_weight, contact_weight: opts.contact_weight, ..saved };
         }
         adam.lr = opts.lr;
         let m = opts.config.frames;
@@ -134,6 +148,7 @@ impl Trainer {
             weights: super::walknet::loss_weights(1, &device)?,
             input_noise: opts.input_noise,
             windows,
+            feet: None,
         };
         match stats {
             Some(s) => {
@@ -142,6 +157,7 @@ impl Trainer {
             }
             None => t.measure_statistics(ds),
         }
+        t.feet = Some(FootLoss::new(&t.mean, &t.std, m, &device)?);
         Ok(t)
     }
 
@@ -235,7 +251,12 @@ impl Trainer {
         let mask = self.mask(self.masked_at(self.state.step))?;
         let prediction = self.net.forward(&input, &mask.repeat((b, 1, 1))?)?;
         let poses = self.masked_loss(&prediction, &target, &mask)?;
-        let loss = if self.state.velocity_weight > 0.0 { (&poses + (self.velocity_loss(&prediction, &target, &mask)? * self.state.velocity_weight as f64)?)? } else { poses.clone() };
+        let mut loss = if self.state.velocity_weight > 0.0 { (&poses + (self.velocity_loss(&prediction, &target, &mask)? * self.state.velocity_weight as f64)?)? } else { poses.clone() };
+        let (fw, cw) = (self.state.foot_weight, self.state.contact_weight);
+        if fw > 0.0 || cw > 0.0 {
+            let t = self.foot_loss().masked_terms(&prediction, &target, &mask)?;
+            loss = ((loss + (t.position * fw as f64)?)? + (t.contact * cw as f64)?)?;
+        }
         let touched = self.adam.backward_step(&loss)?;
         self.state.step = self.adam.step;
         let l = poses.to_scalar::<f32>()?;
@@ -259,6 +280,7 @@ impl Trainer {
         let full = c.infilled().len();
         let mask = self.mask(full)?;
         let (mut net, mut lin, mut n) = (0.0, 0.0, 0usize);
+        let mut slide = 0.0f64;
         for chunk in windows.chunks(32) {
             let mut data = Vec::new();
             for &(k, s) in chunk {
@@ -269,6 +291,7 @@ impl Trainer {
             let target = Tensor::from_vec(data, (b, m, FEATURES), &self.device)?;
             let pred = self.net.forward(&target, &mask.repeat((b, 1, 1))?)?;
             net += self.masked_loss(&pred, &target, &mask)?.to_scalar::<f32>()? * b as f32;
+            slide += self.foot_loss().masked_terms(&pred, &target, &mask)?.contact.to_scalar::<f32>()? as f64 * b as f64;
             // Linear interpolation from the last seed frame to the anchor.
             let first = target.narrow(1, c.seed - 1, 1)?;
             let last = target.narrow(1, m - 1, 1)?;
@@ -279,9 +302,13 @@ impl Trainer {
             n += b;
         }
         let n = n.max(1) as f32;
-        let v = Validation { loss: net / n, interpolation_loss: lin / n };
+        let v = Validation { loss: net / n, interpolation_loss: lin / n, planted_slide_cm: Some(((slide / n as f64).sqrt() * 100.0) as f32) };
         self.state.validation = Some(v);
         Ok(v)
+    }
+
+    fn foot_loss(&self) -> &FootLoss {
+        self.feet.as_ref().expect("Trainer::new builds the foot loss")
     }
 
     pub fn checkpoint(&self, dir: &Path) -> Result<()> {
