@@ -73,21 +73,15 @@ impl FootLoss {
         let last = self.feet(&before.narrow(1, before.dim(1)? - 1, 1)?)?;
         let (predicted, truth) = (self.feet(prediction)?, self.feet(target)?.detach());
         let position = (&predicted - &truth)?.sqr()?.sum(D::Minus1)?.unsqueeze(3)?.broadcast_mul(&self.frame_weights)?.mean_all()?;
-        let horizontal = |p: &Tensor, before: &Tensor| -> Result<Tensor> {
-            let step = (p - before)?;
-            Ok((step.narrow(3, 0, 1)?.sqr()? + step.narrow(3, 2, 1)?.sqr()?)?)
-        };
         let before = Tensor::cat(&[last.clone(), predicted.narrow(1, 0, k - 1)?], 1)?;
         let true_before = Tensor::cat(&[last.detach(), truth.narrow(1, 0, k - 1)?], 1)?;
-        let planted = horizontal(&truth, &true_before)?.lt(PLANTED_STEP * PLANTED_STEP)?.to_dtype(DType::F32)?;
-        let slide = horizontal(&predicted, &before)?;
+        let planted = horizontal_sq(&(&truth - &true_before)?)?.lt(PLANTED_STEP * PLANTED_STEP)?.to_dtype(DType::F32)?;
+        let slide = horizontal_sq(&(&predicted - &before)?)?;
         let count = (planted.sum_all()? + 1.0)?;
         let contact = (slide * &planted)?.sum_all()?.div(&count)?;
         Ok(FootTerms { position, contact })
     }
-}
 
-impl FootLoss {
     /// Both terms for an infilling: `prediction` `[b, M, 219]` of the frames `mask` (`[1, M, 1]`,
     /// 1 on infilled frames) marks, the others given as in `target`. Position is judged on the
     /// infilled frames; a step counts when either of its frames is infilled, so the steps into
@@ -100,16 +94,18 @@ impl FootLoss {
         let joints = FOOT_JOINTS.len() as f64;
         let infilled = (mask.sum_all()?.to_scalar::<f32>()? as f64 * b as f64 * joints).max(1.0);
         let position = ((&predicted - &truth)?.sqr()?.sum(D::Minus1)?.unsqueeze(3)?.broadcast_mul(&frames)?.sum_all()? / infilled)?;
-        let horizontal = |p: &Tensor| -> Result<Tensor> {
-            let step = (p.narrow(1, 1, m - 1)? - p.narrow(1, 0, m - 1)?)?;
-            Ok((step.narrow(3, 0, 1)?.sqr()? + step.narrow(3, 2, 1)?.sqr()?)?)
-        };
+        let horizontal = |p: &Tensor| horizontal_sq(&(p.narrow(1, 1, m - 1)? - p.narrow(1, 0, m - 1)?)?);
         let involved = frames.narrow(1, 1, m - 1)?.maximum(&frames.narrow(1, 0, m - 1)?)?;
         let planted = horizontal(&truth)?.lt(PLANTED_STEP * PLANTED_STEP)?.to_dtype(DType::F32)?.broadcast_mul(&involved)?;
         let count = (planted.sum_all()? + 1.0)?;
         let contact = (horizontal(&predicted)? * &planted)?.sum_all()?.div(&count)?;
         Ok(FootTerms { position, contact })
     }
+}
+
+/// Squared horizontal length `[b, t, j, 1]` of steps `[b, t, j, 3]` (Y is up).
+fn horizontal_sq(step: &Tensor) -> Result<Tensor> {
+    step.narrow(3, 0, 1)?.sqr()? + step.narrow(3, 2, 1)?.sqr()?
 }
 
 #[cfg(test)]
