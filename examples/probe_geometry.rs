@@ -19,6 +19,7 @@ fn main() {
     let p = run(&plan, &models, EngineParams::default()).expect("the engine runs");
     let grid = choreo::nav::Grid::build(&scene, choreo::nav::NavConfig::default());
     let pos = p.motion.positions(choreo::body::Skeleton::get());
+    let route: Vec<glam::Vec3> = plan.steps.iter().filter_map(|s| if let choreo::plan::Step::Walk(w) = s { Some(w) } else { None }).flat_map(|w| w.path.iter().map(|q| glam::Vec3::from_array(*q))).collect();
     let mut total = 0;
     for (f, joints) in pos.iter().enumerate() {
         let inside: Vec<String> = joints.iter().enumerate().filter(|(_, q)| grid.is_inside(**q)).map(|(j, q)| {
@@ -31,7 +32,6 @@ fn main() {
         total += 1;
         let phase = p.phases.iter().find(|ph| ph.frames.contains(&f)).map_or("?".to_string(), |ph| format!("{:?} line {} (frame {} of {})", ph.kind, ph.line, f - ph.frames.start, ph.frames.len()));
         let r = p.motion.root[f];
-        let route: Vec<glam::Vec3> = plan.steps.iter().filter_map(|s| if let choreo::plan::Step::Walk(w) = s { Some(w) } else { None }).flat_map(|w| w.path.iter().map(|q| glam::Vec3::from_array(*q))).collect();
         println!("frame {f}: {phase}: root ({:.2}, {:.2}) {:.2} m from furniture, {:.2} m off the route: {}", r.x, r.z, grid.clearance_at(r), choreo::eval::distance_to_path(r, &route), inside.join(", "));
     }
     println!("{total} frames with a joint inside geometry");
