@@ -60,7 +60,12 @@ fn main() {
         if let Some(s) = std::env::var("STEER").ok().and_then(|v| v.parse().ok()) {
             params.walk.steer_lookahead = s;
         }
-        let p = match run(&plan, &models, params) {
+        // `ARMS=0`: without the arm clearance pass.
+        if std::env::var("ARMS").is_ok_and(|v| v == "0") {
+            params.arm_clearance = None;
+        }
+        let grid = out.scene.as_ref().map(|s| choreo::nav::Grid::build(s, choreo::nav::NavConfig::default()));
+        let p = match run(&plan, &models, params, grid.as_ref()) {
             Ok(p) => p,
             Err(e) => {
                 println!("{script}: {e}");

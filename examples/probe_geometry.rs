@@ -1,6 +1,7 @@
 //! Which frames of a script's motion have a joint inside geometry, by phase (developer probe):
 //! every such frame (`choreo eval SCRIPT` counts the walking ones), each with its phase, the statement's line, the
-//! joints and what they are in. `WALKNET=DIR` walks with a WalkNet checkpoint.
+//! joints and what they are in. `WALKNET=DIR` walks with a WalkNet checkpoint;
+//! `ARMS=0` leaves out the arm clearance pass.
 //! `cargo run --release --example probe_geometry -- SCRIPT`
 use choreo::body::joints::JOINT_NAMES;
 use choreo::engine::run::{run, EngineParams, Models};
@@ -16,8 +17,10 @@ fn main() {
     let scene = out.scene.expect("the script has a scene");
     let walk = std::env::var("WALKNET").map_or_else(|_| WalkModel::shipped(), |d| WalkModel::load(Path::new(&d))).unwrap();
     let models = Models { walk, trans: Some(TransModel::shipped().unwrap()) };
-    let p = run(&plan, &models, EngineParams::default()).expect("the engine runs");
     let grid = choreo::nav::Grid::build(&scene, choreo::nav::NavConfig::default());
+    // `ARMS=0`: without the arm clearance pass.
+    let params = if std::env::var("ARMS").is_ok_and(|v| v == "0") { EngineParams { arm_clearance: None, ..Default::default() } } else { EngineParams::default() };
+    let p = run(&plan, &models, params, Some(&grid)).expect("the engine runs");
     let pos = p.motion.positions(choreo::body::Skeleton::get());
     let route: Vec<glam::Vec3> = plan.steps.iter().filter_map(|s| if let choreo::plan::Step::Walk(w) = s { Some(w) } else { None }).flat_map(|w| w.path.iter().map(|q| glam::Vec3::from_array(*q))).collect();
     let mut total = 0;

@@ -13,9 +13,9 @@ fn main() {
     let env = |k: &str| std::env::var(k).ok().and_then(|v| v.parse::<f32>().ok());
     let d = choreo::engine::contact::FootLock::default();
     let lock = choreo::engine::contact::FootLock { speed: env("LOCK_SPEED").unwrap_or(d.speed), max_slide: env("LOCK_SLIDE").unwrap_or(d.max_slide), height: env("LOCK_HEIGHT").unwrap_or(d.height), ..d };
-    let p = choreo::engine::run::run(&plan, &models, choreo::engine::run::EngineParams { foot_lock: Some(lock), ..Default::default() }).unwrap();
+    let p = choreo::engine::run::run(&plan, &models, choreo::engine::run::EngineParams { foot_lock: Some(lock), ..Default::default() }, None).unwrap();
     let locked = &p.motion;
-    let free = choreo::engine::run::run(&plan, &models, choreo::engine::run::EngineParams { foot_lock: None, ..Default::default() }).unwrap().motion;
+    let free = choreo::engine::run::run(&plan, &models, choreo::engine::run::EngineParams { foot_lock: None, ..Default::default() }, None).unwrap().motion;
     let skel = choreo::body::Skeleton::get();
     let (a, b) = (locked.positions(skel), free.positions(skel));
     let root = locked.root.iter().zip(&free.root).map(|(p, q)| p.distance(*q)).fold(0.0, f32::max);

@@ -18,10 +18,10 @@ fn main() {
     if std::env::var("SMOOTH").is_ok_and(|v| v == "0") {
         params.smoothing = 0.0;
     }
-    let p = choreo::engine::run::run(&plan, &models, params).unwrap();
-    let m = &p.motion;
     let scene = choreo::scene::embedded::small_house(None).unwrap();
     let grid = choreo::nav::Grid::build(&scene, choreo::nav::NavConfig::default());
+    let p = choreo::engine::run::run(&plan, &models, params, Some(&grid)).unwrap();
+    let m = &p.motion;
     let positions = m.positions(choreo::body::Skeleton::get());
     println!("seed walk covers {:.2} m", { let s = choreo::engine::walk::seed_walk(); s.root[0].with_y(0.0).distance(s.root[s.len() - 1].with_y(0.0)) });
     for (i, ph) in p.phases.iter().enumerate() {

@@ -4,7 +4,7 @@
 //!
 //! `cargo run --release --example walk_metrics -- [CHECKPOINT_DIR] [--paths N] [--seed S] [--loop-m M] [--loops N]`
 //! Environment: `BLEND`, `SWITCH`, `STRIDE`, `LOOKAHEAD`, `STEER`, `PACE_FLOOR`, `SMOOTH`, `LOCK`
-//! override the engine's parameters, `LOCK_SPEED`, `LOCK_SLIDE`, `LOCK_HEIGHT` the contact
+//! override the engine's parameters (`ARMS=0`: no arm clearance pass), `LOCK_SPEED`, `LOCK_SLIDE`, `LOCK_HEIGHT` the contact
 //! pass's, `SPACING` the distance between goals along a path; `DEBUG=1` lists the frames in
 //! furniture, `DEBUG=2` also each walk's approach to its end.
 #[path = "common/room.rs"]
@@ -36,8 +36,9 @@ fn params() -> WalkParams {
 
 /// Walk `goals` from a seed placed at `start` facing along the path's first segment, as the
 /// engine starts a walk, then the engine's passes: smoothing (σ `SMOOTH` frames, default the
-/// engine's) and the contact pass (`LOCK=0`: off).
-fn walk(model: &WalkModel, start: Vec3, facing: Vec3, goals: &[Goal], floor: f32) -> (Motion, usize) {
+/// engine's), the contact pass (`LOCK=0`: off) and, in a scene, the arm clearance pass
+/// (`ARMS=0`: off).
+fn walk(model: &WalkModel, start: Vec3, facing: Vec3, goals: &[Goal], floor: f32, grid: Option<&Grid>) -> (Motion, usize) {
     let seed = place_seed(&choreo::engine::walk::seed_walk(), start, facing);
     let (m, reached) = follow(model, &seed, goals, params()).expect("the network runs");
     let sigma = std::env::var("SMOOTH").ok().and_then(|v| v.parse().ok()).unwrap_or(choreo::engine::run::DEFAULT_SMOOTHING);
@@ -52,9 +53,24 @@ fn walk(model: &WalkModel, start: Vec3, facing: Vec3, goals: &[Goal], floor: f32
         let env = |k: &str| std::env::var(k).ok().and_then(|v| v.parse::<f32>().ok());
         let d = choreo::engine::contact::FootLock::default();
         let lock = choreo::engine::contact::FootLock { speed: env("LOCK_SPEED").unwrap_or(d.speed), max_slide: env("LOCK_SLIDE").unwrap_or(d.max_slide), height: env("LOCK_HEIGHT").unwrap_or(d.height), ..d };
-        (choreo::engine::contact::lock_feet(&m, floor, lock), reached)
+        (clear_arms(choreo::engine::contact::lock_feet(&m, floor, lock), grid), reached)
     } else {
-        (m, reached)
+        (clear_arms(m, grid), reached)
+    }
+}
+
+/// The arm clearance pass, and what it did (frames with an arm, margin and fingertip included,
+/// in geometry before and after it; its largest turn) printed where it did anything.
+fn clear_arms(m: Motion, grid: Option<&Grid>) -> Motion {
+    match grid {
+        Some(grid) if std::env::var("ARMS").map_or(true, |v| v != "0") => {
+            let (m, r) = choreo::engine::arms::clear_arms(&m, grid, Default::default(), &[]);
+            if r.frames_before > 0 {
+                println!("    arm clearance: {} frames with an arm in geometry before, {} after; largest turn {:.1}°", r.frames_before, r.frames_after, r.largest_turn.to_degrees());
+            }
+            m
+        }
+        _ => m,
     }
 }
 
@@ -84,7 +100,7 @@ fn scene_walks(model: &WalkModel, name: &str, scene: &Scene, paths: usize, rng: 
         let Ok(w) = nav::plan_walk(&grid, scene, a, &[], &Destination::Point(b), |_, _| None) else { continue };
         let goals = &w.route.goals;
         let facing = (w.route.points[1] - w.route.points[0]).with_y(0.0).normalize_or(goals[0].tangent);
-        let (m, reached) = walk(model, a, facing, goals, scene.floor_height);
+        let (m, reached) = walk(model, a, facing, goals, scene.floor_height, Some(&grid));
         let metrics = evaluate(&m, scene.floor_height, Some(&w.route.points), Some(w.end), Some(&grid));
         println!("  {name} path {}: {:.1} m in {:.1} s, {} goals, reached {reached}/{}, final error {:.3} m", rows.len() + 1, w.route.length, m.duration(), goals.len(), goals.len(), metrics.final_goal_error.unwrap_or(f32::NAN));
         if std::env::var("DEBUG").is_ok() {
@@ -209,7 +225,7 @@ fn long_loop(model: &WalkModel, metres: f32, start: usize) -> LoopSkate {
     let (goals, per_lap) = loop_goals(metres, start);
     let start = goals.last().unwrap().position;
     let t = Instant::now();
-    let (m, reached) = walk(model, start, goals[0].tangent, &goals, 0.0);
+    let (m, reached) = walk(model, start, goals[0].tangent, &goals, 0.0, None);
     let took = t.elapsed().as_secs_f64();
     let walked: f32 = m.root.windows(2).map(|w| w[0].with_y(0.0).distance(w[1].with_y(0.0))).sum();
     println!("\n200 m loop starting at {start}: {} goals ({} laps of {per_lap}), reached {reached}; walked {walked:.0} m in {:.0} s of motion, {took:.0} s to generate", goals.len(), goals.len() / per_lap, m.duration());

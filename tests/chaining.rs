@@ -39,7 +39,8 @@ fn run_with_tiny_transnet(name: &str, script: &str) -> (choreo::plan::Plan, chor
     let _ = std::fs::remove_dir_all(&dir);
     tiny_transnet(&dir);
     let models = Models { walk: WalkModel::shipped().unwrap(), trans: Some(TransModel::load(&dir).unwrap()) };
-    let p = run(&plan, &models, EngineParams::default()).unwrap();
+    let grid = choreo::nav::Grid::build(&choreo::scene::embedded::small_house(None).unwrap(), choreo::nav::NavConfig::default());
+    let p = run(&plan, &models, EngineParams::default(), Some(&grid)).unwrap();
     let _ = std::fs::remove_dir_all(&dir);
     (plan, p)
 }

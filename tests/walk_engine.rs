@@ -55,7 +55,7 @@ fn models_without_transnet_refuse_actions_before_any_work() {
     let out = choreo::lang::compile::compile_source("act.choreo", "walk_to shelf\ngrab at 1.4m\n".into(), None, &choreo::lang::compile::Options::default());
     let plan = out.plan.expect("the script compiles");
     let models = choreo::engine::run::Models { walk: WalkModel::untrained(WalkNetConfig::TINY).unwrap(), trans: None };
-    match choreo::engine::run::run(&plan, &models, Default::default()) {
+    match choreo::engine::run::run(&plan, &models, Default::default(), None) {
         Err(e @ choreo::engine::run::EngineError::NotBuilt { line: 2, .. }) => assert!(e.to_string().contains("needs TransNet"), "{e}"),
         Err(e) => panic!("another error: {e}"),
         Ok(_) => panic!("ran an action without TransNet"),

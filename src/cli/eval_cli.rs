@@ -65,7 +65,8 @@ pub fn script(plan: &crate::plan::Plan, scene: &crate::scene::Scene, (weights, t
             return ExitCode::from(1);
         }
     };
-    let done = match crate::engine::run::run(plan, &model, params) {
+    let grid = crate::nav::Grid::build(scene, crate::nav::NavConfig::default());
+    let done = match crate::engine::run::run(plan, &model, params, Some(&grid)) {
         Ok(p) => p,
         Err(e) => {
             eprintln!("error: {e}");
@@ -79,7 +80,6 @@ pub fn script(plan: &crate::plan::Plan, scene: &crate::scene::Scene, (weights, t
         Some(crate::plan::Step::Walk(w)) => Some(glam::Vec3::from_array(w.to)),
         _ => None,
     };
-    let grid = crate::nav::Grid::build(scene, crate::nav::NavConfig::default());
     let mut m = crate::eval::evaluate(&done.motion, scene.floor_height, (!path.is_empty()).then_some(&path[..]), goal, Some(&grid));
     // Sitting on a couch or leaning on a table puts the body where the grid has furniture: only
     // walking frames count as in geometry.

@@ -79,6 +79,10 @@ struct EngineArgs {
     /// Leave the network's foot contacts as they are (no pinning of planted feet).
     #[arg(long)]
     no_foot_lock: bool,
+    /// Leave the arms as the network swung them, even where a hand passes through a wall or
+    /// furniture (no turning in at the shoulder).
+    #[arg(long)]
+    no_arm_clearance: bool,
     /// σ in frames of the Gaussian that smooths the generated motion (0: the network's frames).
     #[arg(long, default_value_t = crate::engine::run::DEFAULT_SMOOTHING)]
     smoothing: f32,
@@ -112,6 +116,7 @@ impl EngineArgs {
             walk: crate::engine::walk::WalkParams { switch_radius: self.switch_radius, blend: self.blend, lookahead: self.lookahead, steer_lookahead: self.steer_lookahead, pace_floor: self.pace_floor, ..d.walk },
             smoothing: self.smoothing,
             foot_lock: if self.no_foot_lock { None } else { d.foot_lock },
+            arm_clearance: if self.no_arm_clearance { None } else { d.arm_clearance },
         }
     }
 }

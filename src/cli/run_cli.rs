@@ -40,11 +40,13 @@ pub fn run(plan: &Plan, (weights, transnet): (Option<&Path>, Option<&Path>), out
     let t = std::time::Instant::now();
     let bar = indicatif::ProgressBar::new(plan.steps.len() as u64);
     bar.set_style(indicatif::ProgressStyle::with_template("{elapsed:>4} [{bar:30}] {pos}/{len} {msg}").expect("a valid template").progress_chars("=> "));
-    let result = run_reporting(plan, &model, params, |i, n| {
+    // The arms keep clear of the scene the plan was compiled against.
+    let grid = scene.map(|s| crate::nav::Grid::build(s, crate::nav::NavConfig::default()));
+    let result = run_reporting(plan, &model, params, grid.as_ref(), |i, n| {
         bar.set_position(i as u64);
         bar.set_message(match plan.steps.get(i) {
             Some(step) => format!("line {}: {}", step.line(), step.describe()),
-            None if i == n => "smoothing, foot contacts".to_string(),
+            None if i == n => "smoothing, foot contacts, arm clearance".to_string(),
             None => String::new(),
         });
     });

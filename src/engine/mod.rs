@@ -4,11 +4,12 @@
 //! and out of anchor poses with TransNet (`transition`, §3.6); the chaining of walks,
 //! transitions and holds (`run`, §3.7); the joins of infilled frames to the frames on either
 //! side (`continuity`); and the passes over the generated frames (`smooth`,
-//! `contact`).
+//! `contact`, `arms`).
 
 pub mod run;
 pub mod walk;
 pub mod pursuit;
+pub mod arms;
 pub mod contact;
 pub mod continuity;
 pub mod smooth;

@@ -5,11 +5,12 @@
 //! follows at the same place, or into a standing pose before a wait and at the end. Models
 //! without TransNet refuse a plan with actions or waits before any work, not fake it.
 
+use super::arms::{clear_arms, ArmClearance};
 use super::contact::{lock_feet_holding, FootLock};
 use super::transition::TransModel;
 use super::walk::{follow, place_seed, seed_walk, WalkModel, WalkParams};
 use crate::motion::Motion;
-use crate::nav::Goal;
+use crate::nav::{Goal, Grid};
 use crate::plan::{Plan, Step};
 use glam::{Quat, Vec3};
 
@@ -63,18 +64,20 @@ pub struct Segment {
 }
 
 /// How the engine runs: the walking parameters, then the passes over the generated frames:
-/// temporal smoothing and the foot contact pass (`None`: feet as the network put them).
+/// temporal smoothing, the foot contact pass (`None`: feet as the network put them) and the
+/// arm clearance pass (`None`, or no scene geometry given: arms as the network swung them).
 #[derive(Clone, Copy, Debug)]
 pub struct EngineParams {
     pub walk: WalkParams,
     /// σ, in frames, of the Gaussian that smooths the generated motion (`smooth`); 0: none.
     pub smoothing: f32,
     pub foot_lock: Option<FootLock>,
+    pub arm_clearance: Option<ArmClearance>,
 }
 
 impl Default for EngineParams {
     fn default() -> Self {
-        EngineParams { walk: WalkParams::default(), smoothing: DEFAULT_SMOOTHING, foot_lock: Some(FootLock::default()) }
+        EngineParams { walk: WalkParams::default(), smoothing: DEFAULT_SMOOTHING, foot_lock: Some(FootLock::default()), arm_clearance: Some(ArmClearance::default()) }
     }
 }
 
@@ -176,13 +179,15 @@ fn append(all: &mut Motion, m: Motion) {
     all.rotations.extend(m.rotations);
 }
 
-pub fn run(plan: &Plan, models: &Models, params: EngineParams) -> Result<Performance, EngineError> {
-    run_reporting(plan, models, params, |_, _| {})
+/// The motion of `plan`. `obstacles`, the walking grid of the plan's scene, is what the arms
+/// keep clear of (the plan's paths already keep the body clear of it).
+pub fn run(plan: &Plan, models: &Models, params: EngineParams, obstacles: Option<&Grid>) -> Result<Performance, EngineError> {
+    run_reporting(plan, models, params, obstacles, |_, _| {})
 }
 
 /// `run`, calling `progress(i, steps)` as it starts the plan's step `i` (and with `i = steps`
 /// when only the passes over the frames are left).
-pub fn run_reporting(plan: &Plan, models: &Models, params: EngineParams, mut progress: impl FnMut(usize, usize)) -> Result<Performance, EngineError> {
+pub fn run_reporting(plan: &Plan, models: &Models, params: EngineParams, obstacles: Option<&Grid>, mut progress: impl FnMut(usize, usize)) -> Result<Performance, EngineError> {
     // Refuse before spending any time on the walks.
     if models.trans.is_none() {
         for step in &plan.steps {
@@ -350,7 +355,24 @@ pub fn run_reporting(plan: &Plan, models: &Models, params: EngineParams, mut pro
         }
         motion = lock_feet_holding(&motion, plan.scene.floor_height, lock, &held);
     }
+    if let (Some(pass), Some(grid)) = (params.arm_clearance, obstacles) {
+        motion = clear_arms(&motion, grid, pass, &arms_may_move(&phases, motion.len())).0;
+    }
     Ok(Performance { motion, segments, phases })
+}
+
+/// The frames whose arms the clearance pass may move: all but an action's approach and hold,
+/// and the transition out of a hold, where the hands are where the action put them (on the
+/// shelf, on the table).
+fn arms_may_move(phases: &[Phase], frames: usize) -> Vec<bool> {
+    let mut may = vec![true; frames];
+    for (i, ph) in phases.iter().enumerate() {
+        let after_hold = i > 0 && phases[i - 1].kind == PhaseKind::Hold;
+        if matches!(ph.kind, PhaseKind::Into | PhaseKind::Hold) || (ph.kind == PhaseKind::Out && after_hold) {
+            may[ph.frames.clone()].iter_mut().for_each(|m| *m = false);
+        }
+    }
+    may
 }
 
 /// The goals WalkNet follows for a walk. The plan's last goal faces the way the body should end
