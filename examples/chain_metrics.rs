@@ -79,7 +79,7 @@ fn main() {
         let vertex = choreo::eval::vertex_track(m, mesh, skel, toe);
         // Skate over transition frames (each transition's own track, weighted by its length).
         let (mut sv, mut sj, mut n) = (0.0, 0.0, 0usize);
-        for ph in p.phases.iter().filter(|ph| matches!(ph.kind, PhaseKind::Into | PhaseKind::Out | PhaseKind::Step)) {
+        for ph in p.phases.iter().filter(|ph| ph.kind.is_transition()) {
             let r = ph.frames.clone();
             let len = r.len();
             sv += foot_skate(&vertex[r.clone()], floor) * len as f32;

@@ -309,6 +309,15 @@ fn main() {
             let worse = runs.iter().filter(|r| r.last.0 > r.first.0).count();
             println!("\n{loops} loops: foot skate, first minute {:.2} / {:.2} cm/frame (toe vertex / joint), last minute {:.2} / {:.2}; last minute worse (toe vertex) in {worse} of {loops}",
                 mean(&|r| r.first.0), mean(&|r| r.first.1), mean(&|r| r.last.0), mean(&|r| r.last.1));
+            // Last minute minus first, loop by loop: its mean and the standard error of the mean.
+            let paired = |f: &dyn Fn(&LoopSkate) -> f32| {
+                let d: Vec<f32> = runs.iter().map(f).collect();
+                let m = d.iter().sum::<f32>() / n;
+                let var = d.iter().map(|x| (x - m).powi(2)).sum::<f32>() / (n - 1.0);
+                (m, (var / n).sqrt())
+            };
+            let (v, j) = (paired(&|r| r.last.0 - r.first.0), paired(&|r| r.last.1 - r.first.1));
+            println!("  last minute minus first: {:+.2} ± {:.2} cm/frame (toe vertex), {:+.2} ± {:.2} (toe joint) (mean ± standard error over the loops)", v.0, v.1, j.0, j.1);
         }
     }
     let _ = std::fs::remove_dir_all(&tmp);

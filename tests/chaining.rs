@@ -128,3 +128,29 @@ fn choreo_run_with_a_transnet_checkpoint_writes_usd_that_validates() {
     assert!(ok, "{report}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn a_walk_that_sets_off_back_the_way_the_body_came_starts_with_a_turn_on_the_spot() {
+    // From the kitchen table, which the first walk reaches heading south, back north round it
+    // to the fridge (the walk of `scripts/tour.choreo` that looped into the kitchen chairs).
+    let script = "start at (3.0, -0.5) facing (0, 1)\nwalk_to KitchenTable_01_001 via (5.5, -0.5)\nwalk_to Refrigerator_01_001\n";
+    let plan = compile_source("turn.choreo", script.into(), None, &Options::default()).plan.expect("compiles");
+    let scene = choreo::scene::embedded::small_house(None).unwrap();
+    let grid = choreo::nav::Grid::build(&scene, choreo::nav::NavConfig::default());
+    let models = Models { walk: WalkModel::shipped().unwrap(), trans: Some(TransModel::shipped().unwrap()) };
+    let p = run(&plan, &models, EngineParams::default(), Some(&grid)).unwrap();
+    let Some(Step::Walk(back)) = plan.steps.last() else { panic!("the script ends walking") };
+    let kinds: Vec<PhaseKind> = p.phases.iter().filter(|ph| ph.line == back.line).map(|ph| ph.kind).collect();
+    assert_eq!(&kinds[..2], &[PhaseKind::Turn, PhaseKind::Walk], "{kinds:?}");
+    // The turn and the walk after it keep to the planned walk's length, and out of the chairs.
+    let frames = p.phases.iter().filter(|ph| ph.line == back.line && matches!(ph.kind, PhaseKind::Turn | PhaseKind::Walk)).fold(usize::MAX..0, |r, ph| r.start.min(ph.frames.start)..r.end.max(ph.frames.end));
+    let covered: f32 = p.motion.root[frames.clone()].windows(2).map(|w| w[0].with_y(0.0).distance(w[1].with_y(0.0))).sum();
+    assert!(covered < 1.5 * back.length, "{covered:.1} m covered for a {:.1} m walk", back.length);
+    let skel = choreo::body::Skeleton::get();
+    let inside = frames.filter(|&f| p.motion.pose(skel, f).positions.iter().any(|j| grid.is_inside(*j))).count();
+    assert_eq!(inside, 0, "frames with a joint in furniture");
+
+    // The first walk, which the seed walks straight into, has no turn.
+    let first = p.phases.iter().find(|ph| ph.line != back.line).unwrap();
+    assert_eq!(first.kind, PhaseKind::Walk);
+}

@@ -88,7 +88,7 @@ pub fn script(plan: &crate::plan::Plan, scene: &crate::scene::Scene, (weights, t
     let walking: Vec<usize> = done.phases.iter().filter(|ph| ph.kind == PhaseKind::Walk).flat_map(|ph| ph.frames.clone()).collect();
     m.penetrating_frames = Some(walking.iter().filter(|&&f| done.motion.pose(skel, f).positions.iter().any(|j| grid.is_inside(*j))).count());
     // Foot skate over the transitions (TransNet's frames), as the paper's §4.3 measures it.
-    let transition: Vec<std::ops::Range<usize>> = done.phases.iter().filter(|ph| matches!(ph.kind, PhaseKind::Into | PhaseKind::Out | PhaseKind::Step)).map(|ph| ph.frames.clone()).collect();
+    let transition: Vec<std::ops::Range<usize>> = done.phases.iter().filter(|ph| ph.kind.is_transition()).map(|ph| ph.frames.clone()).collect();
     let transitions = (!transition.is_empty()).then(|| {
         let mesh = crate::body::mesh::BodyMesh::get();
         let toe = crate::eval::vertex_track(&done.motion, mesh, skel, crate::eval::right_toe_vertex(mesh));

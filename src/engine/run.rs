@@ -47,6 +47,16 @@ pub enum PhaseKind {
     Wait,
     /// A walk too short for WalkNet, from a standstill: TransNet into a standing pose at its end.
     Step,
+    /// TransNet from a walk into the next walk's first steps, where the next walk sets off
+    /// back the way the body came (`SHARP_TURN`): a turn on the spot.
+    Turn,
+}
+
+impl PhaseKind {
+    /// Whether TransNet made these frames (the paper's §4.3 measures transitions' skate apart).
+    pub fn is_transition(self) -> bool {
+        matches!(self, PhaseKind::Into | PhaseKind::Out | PhaseKind::Step | PhaseKind::Turn)
+    }
 }
 
 #[derive(Clone, Debug)]
@@ -102,6 +112,27 @@ pub const WALK_OUT: f32 = 0.8;
 /// second of data walking already cover 2 m, and a person takes a few steps, not a walk, to go
 /// 2 m.
 pub const SHORT_WALK: f32 = 2.5;
+
+/// A walk that follows a walk and sets off more than this far (radians) from the way the body
+/// is heading starts with a turn on the spot (TransNet into its first steps, as after an
+/// action), not with WalkNet. Handed a goal behind it, WalkNet walks a loop to face it: on
+/// `scripts/tour.choreo`, from the kitchen table back towards the fridge, a 2.7 m walk
+/// covered 5.6 m and swung 0.56 m off its path into the kitchen chairs.
+pub const SHARP_TURN: f32 = 2.1; // 120°
+
+/// How far along the next path (metres) its direction is taken for `SHARP_TURN`: past the
+/// first cells, whose steps round the corner the walk ends at.
+const TURN_LOOK: f32 = 1.0;
+
+/// The angle (radians) between the way the last frame of `all` faces and the way the walk `w`
+/// sets off.
+fn turn_into(all: &Motion, w: &crate::plan::Walk) -> f32 {
+    let heading = (all.rotations[all.len() - 1][0] * Vec3::Z).with_y(0.0).normalize_or(Vec3::Z);
+    let (ahead, _) = along_path(w, TURN_LOOK.min(w.length), heading);
+    let from = all.root[all.len() - 1].with_y(0.0);
+    let away = (ahead.with_y(0.0) - from).normalize_or(heading);
+    heading.angle_between(away)
+}
 
 /// The point `distance` along a walk's path (metres, following its corners) and the path's
 /// horizontal direction there (`fallback` for a path with no length).
@@ -237,12 +268,16 @@ pub fn run_reporting(plan: &Plan, models: &Models, params: EngineParams, obstacl
             Step::Walk(w) => {
                 // From a standstill (a wait, the end of a pose) a walk starts as a walk after
                 // an action does: WalkNet handed still frames does not walk off from them.
+                // Back the way it came, a body that walked here turns on the spot first (after an
+                // action, the transition out already set off along this walk).
                 let mut walking_from = begin;
-                if !moving && let Some(trans) = models.trans.as_ref() {
+                let walked_here = moving && i > 0 && matches!(plan.steps[i - 1], Step::Walk(_));
+                let turns = walked_here && turn_into(&all, w) > SHARP_TURN;
+                if (!moving || turns) && let Some(trans) = models.trans.as_ref() {
                     let facing = (all.rotations[all.len() - 1][0] * Vec3::Z).with_y(0.0).normalize_or(Vec3::Z);
                     let walk = start_walking(&all, trans, &walking, w, facing)?;
                     append(&mut all, walk.transition);
-                    mark(&mut phases, w.line, PhaseKind::Out, begin, all.len());
+                    mark(&mut phases, w.line, if turns { PhaseKind::Turn } else { PhaseKind::Out }, begin, all.len());
                     walking_from = all.len();
                     append(&mut all, walk.walking);
                 }
