@@ -154,3 +154,16 @@ fn a_walk_that_sets_off_back_the_way_the_body_came_starts_with_a_turn_on_the_spo
     let first = p.phases.iter().find(|ph| ph.line != back.line).unwrap();
     assert_eq!(first.kind, PhaseKind::Walk);
 }
+
+#[test]
+fn a_short_walk_back_the_way_the_body_came_is_a_step_into_a_standing_pose() {
+    // From the kitchen table, reached heading south, 0.6 m back north.
+    let script = "start at (3.0, -0.5) facing (0, 1)\nwalk_to KitchenTable_01_001 via (5.5, -0.5)\nwalk_to (5.5, -0.6)\n";
+    let (plan, p) = run_with_tiny_transnet("step_back", script);
+    let Some(Step::Walk(back)) = plan.steps.last() else { panic!("the script ends walking") };
+    assert!(back.length < choreo::engine::run::SHORT_WALK, "{} m", back.length);
+    let kinds: Vec<PhaseKind> = p.phases.iter().filter(|ph| ph.line == back.line).map(|ph| ph.kind).collect();
+    assert_eq!(kinds, [PhaseKind::Step], "{kinds:?}");
+    let end = p.motion.root.last().unwrap().with_y(0.0);
+    assert!(end.distance(Vec3::from_array(back.to).with_y(0.0)) < 0.05, "ends where the short walk ends: {end}");
+}

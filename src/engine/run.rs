@@ -115,7 +115,8 @@ pub const SHORT_WALK: f32 = 2.5;
 
 /// A walk that follows a walk and sets off more than this far (radians) from the way the body
 /// is heading starts with a turn on the spot (TransNet into its first steps, as after an
-/// action), not with WalkNet. Handed a goal behind it, WalkNet walks a loop to face it: on
+/// action; a walk shorter than `SHORT_WALK` is then a step into a standing pose at its end),
+/// not with WalkNet. Handed a goal behind it, WalkNet walks a loop to face it: on
 /// `scripts/tour.choreo`, from the kitchen table back towards the fridge, a 2.7 m walk
 /// covered 5.6 m and swung 0.56 m off its path into the kitchen chairs.
 pub const SHARP_TURN: f32 = 2.1; // 120°
@@ -255,8 +256,14 @@ pub fn run_reporting(plan: &Plan, models: &Models, params: EngineParams, obstacl
     for (i, step) in plan.steps.iter().enumerate() {
         progress(i, plan.steps.len());
         let begin = all.len();
+        // Back the way it came, a body that walked here turns on the spot first (after an
+        // action, the transition out already set off along this walk).
+        let turns = match step {
+            Step::Walk(w) => moving && i > 0 && matches!(plan.steps[i - 1], Step::Walk(_)) && turn_into(&all, w) > SHARP_TURN,
+            _ => false,
+        };
         match step {
-            Step::Walk(w) if !moving && w.length < SHORT_WALK && models.trans.is_some() => {
+            Step::Walk(w) if (!moving || turns) && w.length < SHORT_WALK && models.trans.is_some() => {
                 let trans = models.trans.as_ref().expect("matched");
                 let (r, q) = standing_pose_at(Vec3::from_array(w.to), Vec3::from_array(w.facing), floor)?;
                 let t = trans.transition(&all, r, &q)?;
@@ -264,15 +271,12 @@ pub fn run_reporting(plan: &Plan, models: &Models, params: EngineParams, obstacl
                 mark(&mut phases, w.line, PhaseKind::Step, begin, all.len());
                 segments.push(Segment { line: w.line, frames: begin - k..all.len() - k });
                 standing = true;
+                moving = false;
             }
             Step::Walk(w) => {
                 // From a standstill (a wait, the end of a pose) a walk starts as a walk after
                 // an action does: WalkNet handed still frames does not walk off from them.
-                // Back the way it came, a body that walked here turns on the spot first (after an
-                // action, the transition out already set off along this walk).
                 let mut walking_from = begin;
-                let walked_here = moving && i > 0 && matches!(plan.steps[i - 1], Step::Walk(_));
-                let turns = walked_here && turn_into(&all, w) > SHARP_TURN;
                 if (!moving || turns) && let Some(trans) = models.trans.as_ref() {
                     let facing = (all.rotations[all.len() - 1][0] * Vec3::Z).with_y(0.0).normalize_or(Vec3::Z);
                     let walk = start_walking(&all, trans, &walking, w, facing)?;
