@@ -6,7 +6,8 @@
 //! Environment: `BLEND`, `SWITCH`, `STRIDE`, `LOOKAHEAD`, `STEER`, `PACE_FLOOR`, `SMOOTH`, `LOCK`
 //! override the engine's parameters (`ARMS=0`: no arm clearance pass), `LOCK_SPEED`, `LOCK_SLIDE`, `LOCK_HEIGHT` the contact
 //! pass's, `SPACING` the distance between goals along a path; `DEBUG=1` lists the frames in
-//! furniture, `DEBUG=2` also each walk's approach to its end.
+//! furniture, `DEBUG=2` also each walk's approach to its end, `DEBUG=3` the track of a walk with
+//! frames in furniture.
 #[path = "common/room.rs"]
 mod room;
 
@@ -129,6 +130,20 @@ fn scene_walks(model: &WalkModel, name: &str, scene: &Scene, paths: usize, rng: 
                 let heading = m.rotations[f][0] * Vec3::Z;
                 println!("    frame {f}: root ({:.2},{:.2}) heading ({:.2},{:.2}), root clearance {:.2} m, off the route {:.2} m, off the goals' polyline {:.2} m", r.x, r.z, heading.x, heading.z, grid.clearance_at(r), distance_to_path(r, &w.route.points), distance_to_path(r, &std::iter::once(a).chain(goals.iter().map(|g| g.position)).collect::<Vec<_>>()));
                 let _ = p;
+            }
+            if std::env::var("DEBUG").is_ok_and(|v| v == "3") && !frames_in.is_empty() {
+                let rows: Vec<String> = (0..m.len()).step_by(4).map(|f| {
+                    let (r, h) = (m.root[f], (m.rotations[f][0] * Vec3::Z).with_y(0.0).normalize());
+                    format!("{f}:({:.2},{:.2}) {:.0}° {:.2}", r.x, r.z, h.z.atan2(h.x).to_degrees(), distance_to_path(r, &w.route.points))
+                }).collect();
+                println!("    track (frame: root, heading, off the route): {}", rows.join(" "));
+                let lateral: Vec<String> = (1..m.len()).filter_map(|f| {
+                    let h = (m.rotations[f][0] * Vec3::Z).with_y(0.0).normalize();
+                    let v = (m.root[f] - m.root[f - 1]).with_y(0.0) * m.fps;
+                    let across = v.dot(Vec3::Y.cross(h));
+                    (across.abs() > 0.5).then(|| format!("{f}:{across:+.2}"))
+                }).collect();
+                println!("    pelvis sideways faster than 0.5 m/s (frame: m/s): {}", lateral.join(" "));
             }
             if std::env::var("DEBUG").is_ok_and(|v| v == "2") {
                 let t = last.tangent.with_y(0.0).normalize();
