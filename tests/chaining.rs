@@ -150,6 +150,13 @@ fn a_walk_that_sets_off_back_the_way_the_body_came_starts_with_a_turn_on_the_spo
     let inside = frames.filter(|&f| p.motion.pose(skel, f).positions.iter().any(|j| grid.is_inside(*j))).count();
     assert_eq!(inside, 0, "frames with a joint in furniture");
 
+    // The turn goes round smoothly, through a standing pose (a single transition straight into
+    // walking snapped round by up to 40° in a frame).
+    let turn = p.phases.iter().find(|ph| ph.line == back.line && ph.kind == PhaseKind::Turn).unwrap().frames.clone();
+    let heading = |f: usize| (p.motion.rotations[f][0] * Vec3::Z).with_y(0.0).normalize();
+    let fastest = (turn.start + 1..turn.end).map(|f| heading(f).angle_between(heading(f - 1))).fold(0.0, f32::max);
+    assert!(fastest < 10f32.to_radians(), "turns {:.1}° in one frame", fastest.to_degrees());
+
     // The first walk, which the seed walks straight into, has no turn.
     let first = p.phases.iter().find(|ph| ph.line != back.line).unwrap();
     assert_eq!(first.kind, PhaseKind::Walk);

@@ -47,8 +47,9 @@ pub enum PhaseKind {
     Wait,
     /// A walk too short for WalkNet, from a standstill: TransNet into a standing pose at its end.
     Step,
-    /// TransNet from a walk into the next walk's first steps, where the next walk sets off
-    /// back the way the body came (`SHARP_TURN`): a turn on the spot.
+    /// TransNet from a walk into a standing pose facing the next walk's way, then into that
+    /// walk's first steps, where it sets off back the way the body came (`SHARP_TURN`): a turn
+    /// on the spot.
     Turn,
 }
 
@@ -114,25 +115,36 @@ pub const WALK_OUT: f32 = 0.8;
 pub const SHORT_WALK: f32 = 2.5;
 
 /// A walk that follows a walk and sets off more than this far (radians) from the way the body
-/// is heading starts with a turn on the spot (TransNet into its first steps, as after an
-/// action; a walk shorter than `SHORT_WALK` is then a step into a standing pose at its end),
-/// not with WalkNet. Handed a goal behind it, WalkNet walks a loop to face it: on
-/// `scripts/tour.choreo`, from the kitchen table back towards the fridge, a 2.7 m walk
-/// covered 5.6 m and swung 0.56 m off its path into the kitchen chairs.
+/// is heading starts with a turn on the spot, not with WalkNet: TransNet into a standing pose
+/// facing the new way, then into the walk's first steps as after an action (a walk shorter
+/// than `SHORT_WALK` is instead one step into a standing pose at its end). Handed a goal
+/// behind it, WalkNet walks a loop to face it: on `scripts/tour.choreo`, from the kitchen
+/// table back towards the fridge, a 2.7 m walk covered 5.6 m and swung 0.56 m off its path
+/// into the kitchen chairs. A single transition straight into walking turned the body up to
+/// 40° in one frame (TransNet makes a big turn early and fast); through the standing pose the
+/// tour's four turns are at most 3–5° a frame, and 22° in one that turns 180°.
 pub const SHARP_TURN: f32 = 2.1; // 120°
 
 /// How far along the next path (metres) its direction is taken for `SHARP_TURN`: past the
 /// first cells, whose steps round the corner the walk ends at.
 const TURN_LOOK: f32 = 1.0;
 
+/// The way the last frame of `all` faces, horizontally.
+fn heading(all: &Motion) -> Vec3 {
+    (all.rotations[all.len() - 1][0] * Vec3::Z).with_y(0.0).normalize_or(Vec3::Z)
+}
+
+/// The way the walk `w` sets off from where the last frame of `all` stands: towards the point
+/// `TURN_LOOK` along it.
+fn setting_off(all: &Motion, w: &crate::plan::Walk) -> Vec3 {
+    let (ahead, _) = along_path(w, TURN_LOOK.min(w.length), heading(all));
+    (ahead - all.root[all.len() - 1]).with_y(0.0).normalize_or(heading(all))
+}
+
 /// The angle (radians) between the way the last frame of `all` faces and the way the walk `w`
 /// sets off.
 fn turn_into(all: &Motion, w: &crate::plan::Walk) -> f32 {
-    let heading = (all.rotations[all.len() - 1][0] * Vec3::Z).with_y(0.0).normalize_or(Vec3::Z);
-    let (ahead, _) = along_path(w, TURN_LOOK.min(w.length), heading);
-    let from = all.root[all.len() - 1].with_y(0.0);
-    let away = (ahead.with_y(0.0) - from).normalize_or(heading);
-    heading.angle_between(away)
+    heading(all).angle_between(setting_off(all, w))
 }
 
 /// The point `distance` along a walk's path (metres, following its corners) and the path's
@@ -190,7 +202,7 @@ fn anchor_pose(a: &crate::plan::Act) -> Result<Pose, EngineError> {
 /// A standing pose where the body is, facing the way it faces.
 fn standing_pose(m: &Motion, floor: f32) -> Result<Pose, EngineError> {
     let last = m.len() - 1;
-    standing_pose_at(m.root[last], (m.rotations[last][0] * Vec3::Z).with_y(0.0).normalize_or(Vec3::Z), floor)
+    standing_pose_at(m.root[last], heading(m), floor)
 }
 
 /// A standing pose at `at` (horizontally) facing `facing`: the inverse-kinematics anchor of
@@ -278,7 +290,14 @@ pub fn run_reporting(plan: &Plan, models: &Models, params: EngineParams, obstacl
                 // an action does: WalkNet handed still frames does not walk off from them.
                 let mut walking_from = begin;
                 if (!moving || turns) && let Some(trans) = models.trans.as_ref() {
-                    let facing = (all.rotations[all.len() - 1][0] * Vec3::Z).with_y(0.0).normalize_or(Vec3::Z);
+                    if turns {
+                        // Facing the way the walking it turns into will go.
+                        let (_, along) = along_path(w, WALK_OUT.min(0.5 * w.length), heading(&all));
+                        let (r, q) = standing_pose_at(all.root[all.len() - 1], along, floor)?;
+                        let t = trans.transition(&all, r, &q)?;
+                        append(&mut all, t);
+                    }
+                    let facing = heading(&all);
                     let walk = start_walking(&all, trans, &walking, w, facing)?;
                     append(&mut all, walk.transition);
                     mark(&mut phases, w.line, if turns { PhaseKind::Turn } else { PhaseKind::Out }, begin, all.len());
