@@ -174,3 +174,13 @@ fn a_short_walk_back_the_way_the_body_came_is_a_step_into_a_standing_pose() {
     let end = p.motion.root.last().unwrap().with_y(0.0);
     assert!(end.distance(Vec3::from_array(back.to).with_y(0.0)) < 0.05, "ends where the short walk ends: {end}");
 }
+
+#[test]
+fn a_first_walk_that_sets_off_behind_the_start_facing_starts_with_a_turn_on_the_spot() {
+    // Facing south at the start, the kitchen is to the north-east.
+    let script = "start at (3.0, -0.5) facing (0, 1)\nwalk_to (3.0, -4.0)\n";
+    let (plan, p) = run_with_tiny_transnet("turn_at_start", script);
+    let Some(Step::Walk(w)) = plan.steps.first() else { panic!("the script walks") };
+    let kinds: Vec<PhaseKind> = p.phases.iter().filter(|ph| ph.line == w.line).map(|ph| ph.kind).collect();
+    assert_eq!(&kinds[..2], &[PhaseKind::Turn, PhaseKind::Walk], "{kinds:?}");
+}

@@ -114,8 +114,8 @@ pub const WALK_OUT: f32 = 0.8;
 /// 2 m.
 pub const SHORT_WALK: f32 = 2.5;
 
-/// A walk that follows a walk and sets off more than this far (radians) from the way the body
-/// is heading starts with a turn on the spot, not with WalkNet: TransNet into a standing pose
+/// A walk that follows a walk (or the seed walk, at the start) and sets off more than this far
+/// (radians) from the way the body is heading starts with a turn on the spot, not with WalkNet: TransNet into a standing pose
 /// facing the new way, then into the walk's first steps as after an action (a walk shorter
 /// than `SHORT_WALK` is instead one step into a standing pose at its end). Handed a goal
 /// behind it, WalkNet walks a loop to face it: on `scripts/tour.choreo`, from the kitchen
@@ -268,10 +268,12 @@ pub fn run_reporting(plan: &Plan, models: &Models, params: EngineParams, obstacl
     for (i, step) in plan.steps.iter().enumerate() {
         progress(i, plan.steps.len());
         let begin = all.len();
-        // Back the way it came, a body that walked here turns on the spot first (after an
-        // action, the transition out already set off along this walk).
+        // Back the way it came, a body that walked here (the seed walk, or the walk before)
+        // turns on the spot first (after an action, the transition out already set off along
+        // this walk).
+        let walked_here = i == 0 || matches!(plan.steps[i - 1], Step::Walk(_));
         let turns = match step {
-            Step::Walk(w) => moving && i > 0 && matches!(plan.steps[i - 1], Step::Walk(_)) && turn_into(&all, w) > SHARP_TURN,
+            Step::Walk(w) => moving && walked_here && turn_into(&all, w) > SHARP_TURN,
             _ => false,
         };
         match step {
