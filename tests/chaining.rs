@@ -184,3 +184,20 @@ fn a_first_walk_that_sets_off_behind_the_start_facing_starts_with_a_turn_on_the_
     let kinds: Vec<PhaseKind> = p.phases.iter().filter(|ph| ph.line == w.line).map(|ph| ph.kind).collect();
     assert_eq!(&kinds[..2], &[PhaseKind::Turn, PhaseKind::Walk], "{kinds:?}");
 }
+
+#[test]
+fn after_an_action_a_walk_that_sets_off_behind_it_starts_with_a_smooth_turn_on_the_spot() {
+    // `scripts/demo.choreo`: after the grab at the shelf, the walk to the couch sets off back
+    // the way the body came (183°); in one transition TransNet turned it by 24° in a frame.
+    let out = choreo::lang::compile::compile_path(&Path::new(env!("CARGO_MANIFEST_DIR")).join("scripts/demo.choreo"), &Options::default());
+    let plan = out.plan.expect("the demo compiles");
+    let grid = choreo::nav::Grid::build(out.scene.as_ref().unwrap(), choreo::nav::NavConfig::default());
+    let models = Models { walk: WalkModel::shipped().unwrap(), trans: Some(TransModel::shipped().unwrap()) };
+    let p = run(&plan, &models, EngineParams::default(), Some(&grid)).unwrap();
+    let heading = |f: usize| (p.motion.rotations[f][0] * Vec3::Z).with_y(0.0).normalize();
+    let outs: Vec<_> = p.phases.iter().filter(|ph| ph.kind == PhaseKind::Out).collect();
+    let turned = |r: &std::ops::Range<usize>| (r.start + 1..r.end).map(|f| heading(f).angle_between(heading(f - 1))).sum::<f32>();
+    let big = outs.iter().find(|ph| turned(&ph.frames) > 150f32.to_radians()).expect("the demo turns round after its grab");
+    let fastest = (big.frames.start + 1..big.frames.end).map(|f| heading(f).angle_between(heading(f - 1))).fold(0.0, f32::max);
+    assert!(fastest < 5f32.to_radians(), "turns {:.1}° in one frame", fastest.to_degrees());
+}

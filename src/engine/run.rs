@@ -218,6 +218,28 @@ fn standing_pose_at(at: Vec3, facing: Vec3, floor: f32) -> Result<Pose, EngineEr
     Ok((s.root, s.rotations))
 }
 
+/// The most a transition into a standing pose turns the body on the spot: a turn further than
+/// this goes through as many standing poses as it takes. TransNet makes a big turn early and
+/// fast (from a standing hold, 37–62° in a frame when it turned 160° in one transition); a
+/// quarter turn at a time, every big turn of the scripts in `scripts/` stays within 4° a frame
+/// (`ALL=1 cargo run --release --example probe_turns -- SCRIPT`).
+const TURN_PER_POSE: f32 = std::f32::consts::FRAC_PI_2;
+
+/// Turn the body where it stands at `at`, from facing `from` to facing `to`, with TransNet
+/// transitions into standing poses a quarter turn or less apart, the way it is shortest.
+fn turn_on_the_spot(all: &mut Motion, trans: &TransModel, at: Vec3, from: Vec3, to: Vec3, floor: f32) -> Result<(), EngineError> {
+    let (from, to) = (from.with_y(0.0).normalize_or(Vec3::Z), to.with_y(0.0).normalize_or(Vec3::Z));
+    let angle = from.cross(to).y.signum() * from.angle_between(to);
+    let poses = (angle.abs() / TURN_PER_POSE).ceil().max(1.0) as usize;
+    for p in 1..=poses {
+        let facing = if p == poses { to } else { Quat::from_rotation_y(angle * p as f32 / poses as f32) * from };
+        let (r, q) = standing_pose_at(at, facing, floor)?;
+        let t = trans.transition(all, r, &q)?;
+        append(all, t);
+    }
+    Ok(())
+}
+
 fn append(all: &mut Motion, m: Motion) {
     all.root.extend(m.root);
     all.rotations.extend(m.rotations);
@@ -293,11 +315,10 @@ pub fn run_reporting(plan: &Plan, models: &Models, params: EngineParams, obstacl
                 let mut walking_from = begin;
                 if (!moving || turns) && let Some(trans) = models.trans.as_ref() {
                     if turns {
-                        // Facing the way the walking it turns into will go.
+                        // Round to face the way the walking it turns into will go.
                         let (_, along) = along_path(w, WALK_OUT.min(0.5 * w.length), heading(&all));
-                        let (r, q) = standing_pose_at(all.root[all.len() - 1], along, floor)?;
-                        let t = trans.transition(&all, r, &q)?;
-                        append(&mut all, t);
+                        let (at, from) = (all.root[all.len() - 1], heading(&all));
+                        turn_on_the_spot(&mut all, trans, at, from, along, floor)?;
                     }
                     let facing = heading(&all);
                     let walk = start_walking(&all, trans, &walking, w, facing)?;
@@ -337,6 +358,13 @@ pub fn run_reporting(plan: &Plan, models: &Models, params: EngineParams, obstacl
                     // A short walk from here steps there itself (`SHORT_WALK`).
                     Some(Step::Walk(next)) if next.length < SHORT_WALK => standing = false,
                     Some(Step::Walk(next)) => {
+                        // A walk that sets off behind the action's facing starts with a turn on
+                        // the spot where the body stands.
+                        let facing = Vec3::from_array(a.facing).with_y(0.0).normalize_or(heading(&all));
+                        let (_, along) = along_path(next, WALK_OUT.min(0.5 * next.length), facing);
+                        if facing.angle_between(along) > SHARP_TURN {
+                            turn_on_the_spot(&mut all, trans, Vec3::from_array(a.stand), facing, along, floor)?;
+                        }
                         let walk = start_walking(&all, trans, &walking, next, Vec3::from_array(a.facing))?;
                         append(&mut all, walk.transition);
                         mark(&mut phases, a.line, PhaseKind::Out, out_from, all.len());
