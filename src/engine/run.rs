@@ -221,8 +221,10 @@ fn standing_pose_at(at: Vec3, facing: Vec3, floor: f32) -> Result<Pose, EngineEr
 /// The most a transition into a standing pose turns the body on the spot: a turn further than
 /// this goes through as many standing poses as it takes. TransNet makes a big turn early and
 /// fast (from a standing hold, 37–62° in a frame when it turned 160° in one transition); a
-/// quarter turn at a time, every big turn of the scripts in `scripts/` stays within 4° a frame
-/// (`ALL=1 cargo run --release --example probe_turns -- SCRIPT`).
+/// quarter turn at a time, every turn on the spot of the scripts in `scripts/` stays within
+/// 4° a frame (`ALL=1 cargo run --release --example probe_turns -- SCRIPT`). Transitions into
+/// an action that faces back the way the body came still turn fast (up to 33° a frame); a turn
+/// on the spot before them made the body sink 8 cm below the seat as it sat down.
 const TURN_PER_POSE: f32 = std::f32::consts::FRAC_PI_2;
 
 /// Turn the body where it stands at `at`, from facing `from` to facing `to`, with TransNet
