@@ -82,19 +82,6 @@ struct Row {
     m: Metrics,
 }
 
-/// The point `distance` along a polyline (its last point if it is shorter).
-fn point_along(points: &[Vec3], distance: f32) -> Vec3 {
-    let mut left = distance;
-    for seg in points.windows(2) {
-        let len = seg[0].with_y(0.0).distance(seg[1].with_y(0.0));
-        if left <= len && len > 1e-6 {
-            return seg[0].lerp(seg[1], left / len);
-        }
-        left -= len;
-    }
-    *points.last().expect("a route has points")
-}
-
 fn scene_walks(model: &WalkModel, name: &str, scene: &Scene, paths: usize, rng: &mut Rng) -> Vec<Row> {
     let spacing = std::env::var("SPACING").ok().and_then(|v| v.parse().ok()).unwrap_or(NavConfig::default().goal_spacing);
     let radius = std::env::var("RADIUS").ok().and_then(|v| v.parse().ok()).unwrap_or(NavConfig::default().body_radius);
@@ -115,7 +102,7 @@ fn scene_walks(model: &WalkModel, name: &str, scene: &Scene, paths: usize, rng: 
         let goals = &w.route.goals;
         // Facing the way the route goes over its first metre: its first segment can be a few
         // centimetres that lead into a turn (from a start moved for standing room).
-        let facing = (point_along(&w.route.points, 1.0) - a).with_y(0.0).normalize_or(goals[0].tangent);
+        let facing = (nav::path::point_at(&w.route.points, 1.0) - a).with_y(0.0).normalize_or(goals[0].tangent);
         let (m, reached) = walk(model, a, facing, goals, scene.floor_height, Some(&grid));
         let metrics = evaluate(&m, scene.floor_height, Some(&w.route.points), Some(w.end), Some(&grid));
         println!("  {name} path {}: {:.1} m in {:.1} s, {} goals, reached {reached}/{}, final error {:.3} m", rows.len() + 1, w.route.length, m.duration(), goals.len(), goals.len(), metrics.final_goal_error.unwrap_or(f32::NAN));

@@ -45,6 +45,13 @@ fn run_with_tiny_transnet(name: &str, script: &str) -> (choreo::plan::Plan, chor
     (plan, p)
 }
 
+/// `plan` run with the shipped networks, its arms kept clear of `scene`; and the scene's grid.
+fn run_shipped(plan: &choreo::plan::Plan, scene: &choreo::scene::Scene) -> (choreo::engine::run::Performance, choreo::nav::Grid) {
+    let grid = choreo::nav::Grid::build(scene, choreo::nav::NavConfig::default());
+    let models = Models { walk: WalkModel::shipped().unwrap(), trans: Some(TransModel::shipped().unwrap()) };
+    (run(plan, &models, EngineParams::default(), Some(&grid)).unwrap(), grid)
+}
+
 #[test]
 fn a_two_action_script_chains_walks_transitions_and_holds() {
     let (plan, p) = run_with_tiny_transnet("lib", SCRIPT);
@@ -136,9 +143,7 @@ fn a_walk_that_sets_off_back_the_way_the_body_came_starts_with_a_turn_on_the_spo
     let script = "start at (3.0, -0.5) facing (0, 1)\nwalk_to KitchenTable_01_001 via (5.5, -0.5)\nwalk_to Refrigerator_01_001\n";
     let plan = compile_source("turn.choreo", script.into(), None, &Options::default()).plan.expect("compiles");
     let scene = choreo::scene::embedded::small_house(None).unwrap();
-    let grid = choreo::nav::Grid::build(&scene, choreo::nav::NavConfig::default());
-    let models = Models { walk: WalkModel::shipped().unwrap(), trans: Some(TransModel::shipped().unwrap()) };
-    let p = run(&plan, &models, EngineParams::default(), Some(&grid)).unwrap();
+    let (p, grid) = run_shipped(&plan, &scene);
     let Some(Step::Walk(back)) = plan.steps.last() else { panic!("the script ends walking") };
     let kinds: Vec<PhaseKind> = p.phases.iter().filter(|ph| ph.line == back.line).map(|ph| ph.kind).collect();
     assert_eq!(&kinds[..2], &[PhaseKind::Turn, PhaseKind::Walk], "{kinds:?}");
@@ -191,9 +196,7 @@ fn after_an_action_a_walk_that_sets_off_behind_it_starts_with_a_smooth_turn_on_t
     // the way the body came (183°); in one transition TransNet turned it by 24° in a frame.
     let out = choreo::lang::compile::compile_path(&Path::new(env!("CARGO_MANIFEST_DIR")).join("scripts/demo.choreo"), &Options::default());
     let plan = out.plan.expect("the demo compiles");
-    let grid = choreo::nav::Grid::build(out.scene.as_ref().unwrap(), choreo::nav::NavConfig::default());
-    let models = Models { walk: WalkModel::shipped().unwrap(), trans: Some(TransModel::shipped().unwrap()) };
-    let p = run(&plan, &models, EngineParams::default(), Some(&grid)).unwrap();
+    let (p, _) = run_shipped(&plan, out.scene.as_ref().unwrap());
     let heading = |f: usize| (p.motion.rotations[f][0] * Vec3::Z).with_y(0.0).normalize();
     let outs: Vec<_> = p.phases.iter().filter(|ph| ph.kind == PhaseKind::Out).collect();
     let turned = |r: &std::ops::Range<usize>| (r.start + 1..r.end).map(|f| heading(f).angle_between(heading(f - 1))).sum::<f32>();

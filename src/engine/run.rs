@@ -47,7 +47,7 @@ pub enum PhaseKind {
     Wait,
     /// A walk too short for WalkNet, from a standstill: TransNet into a standing pose at its end.
     Step,
-    /// TransNet from a walk into a standing pose facing the next walk's way, then into that
+    /// TransNet from a walk into standing poses turning to the next walk's way, then into that
     /// walk's first steps, where it sets off back the way the body came (`SHARP_TURN`): a turn
     /// on the spot.
     Turn,
@@ -114,19 +114,18 @@ pub const WALK_OUT: f32 = 0.8;
 /// 2 m.
 pub const SHORT_WALK: f32 = 2.5;
 
-/// A walk that follows a walk (or the seed walk, at the start) and sets off more than this far
-/// (radians) from the way the body is heading starts with a turn on the spot, not with WalkNet: TransNet into a standing pose
-/// facing the new way, then into the walk's first steps as after an action (a walk shorter
-/// than `SHORT_WALK` is instead one step into a standing pose at its end). Handed a goal
-/// behind it, WalkNet walks a loop to face it: on `scripts/tour.choreo`, from the kitchen
-/// table back towards the fridge, a 2.7 m walk covered 5.6 m and swung 0.56 m off its path
-/// into the kitchen chairs. A single transition straight into walking turned the body up to
-/// 40° in one frame (TransNet makes a big turn early and fast); through the standing pose the
-/// tour's four turns are at most 3–5° a frame, and 22° in one that turns 180°.
+/// A walk that sets off more than this far (radians) from the way the body faces, after a walk
+/// (or the seed walk, at the start) or after an action, starts with a turn on the spot
+/// (`turn_on_the_spot`), then the walk's first steps as after any action; a short walk after a
+/// walk is instead one step into a standing pose at its end. Handed a goal behind it, WalkNet
+/// walks a loop to face it: on `scripts/tour.choreo`, from the kitchen table back towards the
+/// fridge, a 2.7 m walk covered 5.6 m and swung 0.56 m off its path into the kitchen chairs.
 pub const SHARP_TURN: f32 = 2.1; // 120°
 
-/// How far along the next path (metres) its direction is taken for `SHARP_TURN`: past the
-/// first cells, whose steps round the corner the walk ends at.
+/// How far along the next path (metres) its direction is taken for `SHARP_TURN` after a walk:
+/// past the first cells, whose steps round the corner the walk ends at. (After an action the
+/// turn is judged on the direction the walking starts in; judged that way after a walk, the
+/// tour missed one of its four turns: 4 walking frames in geometry again, deviation 0.60 m.)
 const TURN_LOOK: f32 = 1.0;
 
 /// The way the last frame of `all` faces, horizontally.
