@@ -64,6 +64,10 @@ fn main() {
         if std::env::var("ARMS").is_ok_and(|v| v == "0") {
             params.arm_clearance = None;
         }
+        // `SIDESTEP=0`: without the sidestep pass.
+        if std::env::var("SIDESTEP").is_ok_and(|v| v == "0") {
+            params.sidestep = None;
+        }
         let grid = out.scene.as_ref().map(|s| choreo::nav::Grid::build(s, choreo::nav::NavConfig::default()));
         let p = match run(&plan, &models, params, grid.as_ref()) {
             Ok(p) => p,

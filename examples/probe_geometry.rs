@@ -18,8 +18,10 @@ fn main() {
     let walk = std::env::var("WALKNET").map_or_else(|_| WalkModel::shipped(), |d| WalkModel::load(Path::new(&d))).unwrap();
     let models = Models { walk, trans: Some(TransModel::shipped().unwrap()) };
     let grid = choreo::nav::Grid::build(&scene, choreo::nav::NavConfig::default());
-    // `ARMS=0`: without the arm clearance pass.
-    let params = if std::env::var("ARMS").is_ok_and(|v| v == "0") { EngineParams { arm_clearance: None, ..Default::default() } } else { EngineParams::default() };
+    // `ARMS=0`: without the arm clearance pass; `SIDESTEP=0`: without the sidestep pass.
+    let off = |k: &str| std::env::var(k).is_ok_and(|v| v == "0");
+    let d = EngineParams::default();
+    let params = EngineParams { arm_clearance: if off("ARMS") { None } else { d.arm_clearance }, sidestep: if off("SIDESTEP") { None } else { d.sidestep }, ..d };
     let p = run(&plan, &models, params, Some(&grid)).expect("the engine runs");
     let pos = p.motion.positions(choreo::body::Skeleton::get());
     let route: Vec<glam::Vec3> = plan.steps.iter().filter_map(|s| if let choreo::plan::Step::Walk(w) = s { Some(w) } else { None }).flat_map(|w| w.path.iter().map(|q| glam::Vec3::from_array(*q))).collect();

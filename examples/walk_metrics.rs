@@ -37,8 +37,8 @@ fn params() -> WalkParams {
 
 /// Walk `goals` from a seed placed at `start` facing along the path's first segment, as the
 /// engine starts a walk, then the engine's passes: smoothing (σ `SMOOTH` frames, default the
-/// engine's), the contact pass (`LOCK=0`: off) and, in a scene, the arm clearance pass
-/// (`ARMS=0`: off).
+/// engine's), in a scene the sidestep pass (`SIDESTEP=0`: off), the contact pass (`LOCK=0`:
+/// off) and, in a scene, the arm clearance pass (`ARMS=0`: off).
 fn walk(model: &WalkModel, start: Vec3, facing: Vec3, goals: &[Goal], floor: f32, grid: Option<&Grid>) -> (Motion, usize) {
     let seed = place_seed(&choreo::engine::walk::seed_walk(), start, facing);
     let (m, reached) = follow(model, &seed, goals, params()).expect("the network runs");
@@ -49,7 +49,7 @@ fn walk(model: &WalkModel, start: Vec3, facing: Vec3, goals: &[Goal], floor: f32
     all.root.extend(&m.root);
     all.rotations.extend(&m.rotations);
     let all = choreo::engine::smooth::smooth(&all, sigma);
-    let m = Motion { fps: all.fps, root: all.root[k..].to_vec(), rotations: all.rotations[k..].to_vec() };
+    let m = sidestep(Motion { fps: all.fps, root: all.root[k..].to_vec(), rotations: all.rotations[k..].to_vec() }, grid);
     if std::env::var("LOCK").map_or(true, |v| v != "0") {
         let env = |k: &str| std::env::var(k).ok().and_then(|v| v.parse::<f32>().ok());
         let d = choreo::engine::contact::FootLock::default();
@@ -57,6 +57,20 @@ fn walk(model: &WalkModel, start: Vec3, facing: Vec3, goals: &[Goal], floor: f32
         (clear_arms(choreo::engine::contact::lock_feet(&m, floor, lock), grid), reached)
     } else {
         (clear_arms(m, grid), reached)
+    }
+}
+
+/// The sidestep pass (`SIDESTEP=0`: off), and what it did, printed where it did anything.
+fn sidestep(m: Motion, grid: Option<&Grid>) -> Motion {
+    match grid {
+        Some(grid) if std::env::var("SIDESTEP").map_or(true, |v| v != "0") => {
+            let (m, r) = choreo::engine::sidestep::sidestep(&m, grid, Default::default(), &[]);
+            if r.frames_before > 0 {
+                println!("    sidestep: {} frames with the body in geometry before, {} after; longest shift {:.2} m", r.frames_before, r.frames_after, r.longest_shift);
+            }
+            m
+        }
+        _ => m,
     }
 }
 

@@ -83,6 +83,10 @@ struct EngineArgs {
     /// furniture (no turning in at the shoulder).
     #[arg(long)]
     no_arm_clearance: bool,
+    /// Leave the body where the network put it, even where a leg or the hips pass through
+    /// furniture (no moving the whole body aside).
+    #[arg(long)]
+    no_sidestep: bool,
     /// σ in frames of the Gaussian that smooths the generated motion (0: the network's frames).
     #[arg(long, default_value_t = crate::engine::run::DEFAULT_SMOOTHING)]
     smoothing: f32,
@@ -115,6 +119,7 @@ impl EngineArgs {
         crate::engine::run::EngineParams {
             walk: crate::engine::walk::WalkParams { switch_radius: self.switch_radius, blend: self.blend, lookahead: self.lookahead, steer_lookahead: self.steer_lookahead, pace_floor: self.pace_floor, ..d.walk },
             smoothing: self.smoothing,
+            sidestep: if self.no_sidestep { None } else { d.sidestep },
             foot_lock: if self.no_foot_lock { None } else { d.foot_lock },
             arm_clearance: if self.no_arm_clearance { None } else { d.arm_clearance },
         }

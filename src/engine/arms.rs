@@ -20,6 +20,7 @@ use crate::body::joints::PARENTS;
 use crate::body::mesh::BodyMesh;
 use crate::body::Skeleton;
 use crate::motion::Motion;
+use super::obstacle::{ease_corrections, point_clear};
 use crate::nav::Grid;
 use glam::{Quat, Vec3};
 
@@ -124,31 +125,13 @@ pub fn clear_arms(m: &Motion, grid: &Grid, params: ArmClearance, touchable: &[bo
         }
         frames_before += hit as usize;
     }
-    // Spread each turn over its neighbours (the strongest nearby turn, weighted by a cosine
-    // fall-off), then fade it out towards the frames the pass may not touch.
-    let ease = params.ease as isize;
-    let weight = |d: isize| 0.5 * (1.0 + (std::f32::consts::PI * d as f32 / (ease + 1) as f32).cos());
-    let guard = distance_to_untouchable(n, &may_touch);
+    // Spread each turn over its neighbours, fading out towards the frames the pass may not
+    // touch.
     let mut out = m.clone();
     let mut largest_turn = 0.0f32;
-    for f in 0..n {
-        if !may_touch(f) {
-            continue;
-        }
-        let fade = (guard[f] as f32 / (ease + 1) as f32).min(1.0);
-        for (a, arm) in ARMS.iter().enumerate() {
-            let mut turn = Vec3::ZERO;
-            for d in -ease..=ease {
-                let g = f as isize + d;
-                if g < 0 || g >= n as isize {
-                    continue;
-                }
-                let candidate = needed[g as usize][a] * weight(d);
-                if candidate.length() > turn.length() {
-                    turn = candidate;
-                }
-            }
-            let turn = turn * fade;
+    for (a, arm) in ARMS.iter().enumerate() {
+        let per_frame: Vec<Vec3> = needed.iter().map(|n| n[a]).collect();
+        for (f, turn) in ease_corrections(&per_frame, params.ease, &may_touch).into_iter().enumerate() {
             if turn.length() > 0.0 {
                 largest_turn = largest_turn.max(turn.length());
                 let s = arm[0];
@@ -169,52 +152,9 @@ fn arm_points(pose: &crate::body::WorldPose, arm: &[usize; 4], tip: Vec3) -> [Ve
     [pose.positions[arm[1]], pose.positions[arm[2]], pose.positions[hand], pose.positions[hand] + pose.rotations[hand] * tip]
 }
 
-/// Whether `p`, and the points `margin` round it horizontally, are all out of geometry.
-fn point_clear(grid: &Grid, p: Vec3, margin: f32) -> bool {
-    const RING: usize = 8;
-    !grid.is_inside(p)
-        && (0..RING).all(|k| {
-            let a = k as f32 * std::f32::consts::TAU / RING as f32;
-            !grid.is_inside(p + Vec3::new(a.cos(), 0.0, a.sin()) * margin)
-        })
-}
-
-/// For each frame, how many frames away the nearest frame the pass may not touch is
-/// (`usize::MAX` with none).
-fn distance_to_untouchable(n: usize, may_touch: &dyn Fn(usize) -> bool) -> Vec<usize> {
-    let mut d = vec![usize::MAX; n];
-    let mut last = None;
-    for f in 0..n {
-        if !may_touch(f) {
-            last = Some(f);
-        }
-        if let Some(l) = last {
-            d[f] = f - l;
-        }
-    }
-    let mut next = None;
-    for f in (0..n).rev() {
-        if !may_touch(f) {
-            next = Some(f);
-        }
-        if let Some(x) = next {
-            d[f] = d[f].min(x - f);
-        }
-    }
-    d
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn frames_from_the_untouchable_ones_count_both_ways() {
-        let touch = [true, true, false, true, true, true];
-        let d = distance_to_untouchable(6, &|f| touch[f]);
-        assert_eq!(d, vec![2, 1, 0, 1, 2, 3]);
-        assert!(distance_to_untouchable(3, &|_| true).iter().all(|&x| x == usize::MAX));
-    }
 
     #[test]
     fn a_fingertip_lies_beyond_the_hand_joint_away_from_the_wrist() {

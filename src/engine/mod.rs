@@ -4,12 +4,14 @@
 //! and out of anchor poses with TransNet (`transition`, §3.6); the chaining of walks,
 //! transitions and holds (`run`, §3.7); the joins of infilled frames to the frames on either
 //! side (`continuity`); and the passes over the generated frames (`smooth`,
-//! `contact`, `arms`).
+//! `sidestep`, `contact`, `arms`; `obstacle` holds what the clearance passes share).
 
 pub mod run;
 pub mod walk;
 pub mod pursuit;
 pub mod arms;
+pub mod obstacle;
+pub mod sidestep;
 pub mod contact;
 pub mod continuity;
 pub mod smooth;

@@ -6,6 +6,7 @@
 //! without TransNet refuse a plan with actions or waits before any work, not fake it.
 
 use super::arms::{clear_arms, ArmClearance};
+use super::sidestep::{sidestep, Sidestep};
 use super::contact::{lock_feet_holding, FootLock};
 use super::transition::TransModel;
 use super::walk::{follow, place_seed, seed_walk, WalkModel, WalkParams};
@@ -75,20 +76,22 @@ pub struct Segment {
 }
 
 /// How the engine runs: the walking parameters, then the passes over the generated frames:
-/// temporal smoothing, the foot contact pass (`None`: feet as the network put them) and the
+/// temporal smoothing, the sidestep pass (`None`, or no scene geometry given: the body where
+/// the network put it), the foot contact pass (`None`: feet as the network put them) and the
 /// arm clearance pass (`None`, or no scene geometry given: arms as the network swung them).
 #[derive(Clone, Copy, Debug)]
 pub struct EngineParams {
     pub walk: WalkParams,
     /// σ, in frames, of the Gaussian that smooths the generated motion (`smooth`); 0: none.
     pub smoothing: f32,
+    pub sidestep: Option<Sidestep>,
     pub foot_lock: Option<FootLock>,
     pub arm_clearance: Option<ArmClearance>,
 }
 
 impl Default for EngineParams {
     fn default() -> Self {
-        EngineParams { walk: WalkParams::default(), smoothing: DEFAULT_SMOOTHING, foot_lock: Some(FootLock::default()), arm_clearance: Some(ArmClearance::default()) }
+        EngineParams { walk: WalkParams::default(), smoothing: DEFAULT_SMOOTHING, sidestep: Some(Sidestep::default()), foot_lock: Some(FootLock::default()), arm_clearance: Some(ArmClearance::default()) }
     }
 }
 
@@ -437,6 +440,10 @@ pub fn run_reporting(plan: &Plan, models: &Models, params: EngineParams, obstacl
     }
     let all = smoothed;
     let mut motion = Motion { fps: all.fps, root: all.root[k..].to_vec(), rotations: all.rotations[k..].to_vec() };
+    let engine_placed = engine_placed(&phases, motion.len());
+    if let (Some(pass), Some(grid)) = (params.sidestep, obstacles) {
+        motion = sidestep(&motion, grid, pass, &engine_placed).0;
+    }
     if let Some(lock) = params.foot_lock {
         let mut held = vec![false; motion.len()];
         for ph in phases.iter().filter(|ph| ph.kind == PhaseKind::Hold) {
@@ -445,15 +452,15 @@ pub fn run_reporting(plan: &Plan, models: &Models, params: EngineParams, obstacl
         motion = lock_feet_holding(&motion, plan.scene.floor_height, lock, &held);
     }
     if let (Some(pass), Some(grid)) = (params.arm_clearance, obstacles) {
-        motion = clear_arms(&motion, grid, pass, &arms_may_move(&phases, motion.len())).0;
+        motion = clear_arms(&motion, grid, pass, &engine_placed).0;
     }
     Ok(Performance { motion, segments, phases })
 }
 
-/// The frames whose arms the clearance pass may move: all but an action's approach and hold,
-/// and the transition out of a hold, where the hands are where the action put them (on the
-/// shelf, on the table).
-fn arms_may_move(phases: &[Phase], frames: usize) -> Vec<bool> {
+/// The frames the clearance passes may move, where the engine placed the body: all but an
+/// action's approach and hold, and the transition out of a hold, where the body and hands
+/// are where the action put them (on the seat, on the shelf).
+fn engine_placed(phases: &[Phase], frames: usize) -> Vec<bool> {
     let mut may = vec![true; frames];
     for (i, ph) in phases.iter().enumerate() {
         let after_hold = i > 0 && phases[i - 1].kind == PhaseKind::Hold;
