@@ -250,7 +250,12 @@ fn loop_goals(metres: f32, start: usize) -> (Vec<Goal>, usize) {
 struct LoopSkate {
     first: (f32, f32),
     last: (f32, f32),
+    /// Toe-tip skate over each successive half minute of the loop.
+    halves: Vec<f32>,
 }
+
+/// Frames in each stretch of `LoopSkate::halves`.
+const HALF_MINUTE: usize = 900;
 
 fn long_loop(model: &WalkModel, metres: f32, start: usize) -> LoopSkate {
     let (goals, per_lap) = loop_goals(metres, start);
@@ -297,7 +302,8 @@ fn long_loop(model: &WalkModel, metres: f32, start: usize) -> LoopSkate {
     println!("  pace, first minute: {:.2} m/s; last minute: {:.2} m/s", pace(0, minute), pace(m.len() - minute, m.len()));
     println!("  foot skate, first minute: {:.2} cm/frame (toe vertex), {:.2} (toe joint); last minute: {:.2}, {:.2}", first.foot_skate_vertex, first.foot_skate_joint, last.foot_skate_vertex, last.foot_skate_joint);
     println!("  speed: {:.2} ms per frame, real-time ×{:.1}", took * 1e3 / m.len() as f64, m.duration() as f64 / took);
-    LoopSkate { first: (first.foot_skate_vertex, first.foot_skate_joint), last: (last.foot_skate_vertex, last.foot_skate_joint) }
+    let halves = (0..m.len() / HALF_MINUTE).map(|i| part(i * HALF_MINUTE, (i + 1) * HALF_MINUTE).foot_skate_vertex).collect();
+    LoopSkate { first: (first.foot_skate_vertex, first.foot_skate_joint), last: (last.foot_skate_vertex, last.foot_skate_joint), halves }
 }
 
 fn main() {
@@ -349,6 +355,21 @@ fn main() {
             };
             let (v, j) = (paired(&|r| r.last.0 - r.first.0), paired(&|r| r.last.1 - r.first.1));
             println!("  last minute minus first: {:+.2} ± {:.2} cm/frame (toe vertex), {:+.2} ± {:.2} (toe joint) (mean ± standard error over the loops)", v.0, v.1, j.0, j.1);
+            // Drift as a trend: the toe-tip skate of each half minute, averaged over the loops,
+            // and each loop's least-squares slope through its half minutes.
+            let k = runs.iter().map(|r| r.halves.len()).min().unwrap_or(0);
+            let per_half: Vec<String> = (0..k).map(|i| format!("{:.2}", runs.iter().map(|r| r.halves[i]).sum::<f32>() / n)).collect();
+            println!("  toe-tip skate per half minute, mean over the loops: {}", per_half.join(" "));
+            if k > 1 {
+                let minutes: Vec<f32> = (0..k).map(|i| 0.5 * i as f32).collect();
+                let mean_t = minutes.iter().sum::<f32>() / k as f32;
+                let slope = |h: &[f32]| {
+                    let mean_h = h[..k].iter().sum::<f32>() / k as f32;
+                    minutes.iter().zip(h).map(|(t, y)| (t - mean_t) * (y - mean_h)).sum::<f32>() / minutes.iter().map(|t| (t - mean_t).powi(2)).sum::<f32>()
+                };
+                let (m, se) = paired(&|r| slope(&r.halves));
+                println!("  trend: {m:+.3} ± {se:.3} cm/frame per minute (toe vertex; mean ± standard error of the loops' slopes)");
+            }
         }
     }
     let _ = std::fs::remove_dir_all(&tmp);

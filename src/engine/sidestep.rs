@@ -29,7 +29,7 @@ use glam::Vec3;
 pub struct Sidestep {
     /// Room (metres) kept around each tested joint: the flesh round it.
     pub margin: f32,
-    /// The longest shift (metres); a body still in geometry there gets that.
+    /// The longest shift (metres) tried.
     pub max_shift: f32,
     /// Frames over which a shift eases in before and out after the frames that need it.
     pub ease: usize,
@@ -62,12 +62,17 @@ pub struct SidestepReport {
 pub fn sidestep(m: &Motion, grid: &Grid, params: Sidestep, touchable: &[bool]) -> (Motion, SidestepReport) {
     let skel = Skeleton::get();
     let may_touch = |f: usize| touchable.get(f).copied().unwrap_or(true);
-    let blocked = |points: &[Vec3], shift: Vec3| points.iter().filter(|p| !point_clear(grid, **p + shift, params.margin)).count();
+    let touching = |points: &[Vec3], shift: Vec3| -> u32 {
+        points.iter().map(|p| {
+            let p = *p + shift;
+            if grid.is_inside(p) { INSIDE } else { !point_clear(grid, p, params.margin) as u32 }
+        }).sum()
+    };
     let body_at = |m: &Motion, f: usize| {
         let pose = m.pose(skel, f);
         BODY.map(|j| pose.positions[j])
     };
-    let hits = |m: &Motion| (0..m.len()).filter(|&f| blocked(&body_at(m, f), Vec3::ZERO) > 0).collect::<Vec<_>>();
+    let hits = |m: &Motion| (0..m.len()).filter(|&f| touching(&body_at(m, f), Vec3::ZERO) > 0).collect::<Vec<_>>();
     let mut out = m.clone();
     let mut hit = hits(&out);
     let frames_before = hit.len();
@@ -76,27 +81,28 @@ pub fn sidestep(m: &Motion, grid: &Grid, params: Sidestep, touchable: &[bool]) -
     // next.
     for _ in 0..ROUNDS {
         let movable: Vec<usize> = hit.iter().copied().filter(|&f| may_touch(f)).collect();
-        if movable.is_empty() {
-            break;
-        }
         let across: Vec<Vec3> = out.rotations.iter().map(|r| Vec3::Y.cross((r[0] * Vec3::Z).with_y(0.0)).normalize_or(Vec3::X)).collect();
         let mut needed = vec![Vec3::ZERO; m.len()];
         let mut side = vec![0.0f32; m.len()];
         for stretch in stretches(&movable, 2 * params.ease) {
-            let lengths = |s: f32| -> Vec<f32> {
+            let shifts = |s: f32| -> Vec<(u32, f32)> {
                 stretch.iter().map(|&f| {
                     let points = body_at(&out, f);
-                    least_clearing_shift(params.max_shift, |l| blocked(&points, across[f] * s * l))
+                    least_touching_shift(params.max_shift, |l| touching(&points, across[f] * s * l))
                 }).collect()
             };
-            let (left, right) = (lengths(1.0), lengths(-1.0));
-            let worst = |ls: &[f32]| ls.iter().copied().fold(0.0, f32::max);
-            let (s, ls) = if worst(&right) < worst(&left) { (-1.0, right) } else { (1.0, left) };
-            for (&f, l) in stretch.iter().zip(ls) {
+            // The side that leaves less touching, then the one whose worst frame moves less.
+            let cost = |ls: &[(u32, f32)]| (ls.iter().map(|l| l.0).sum::<u32>(), ls.iter().map(|l| l.1).fold(0.0, f32::max));
+            let (left, right) = (shifts(1.0), shifts(-1.0));
+            let (s, ls) = if cost(&right).partial_cmp(&cost(&left)) == Some(std::cmp::Ordering::Less) { (-1.0, right) } else { (1.0, left) };
+            for (&f, (_, l)) in stretch.iter().zip(ls) {
                 needed[f] = Vec3::X * l;
             }
             let reach = stretch[0].saturating_sub(params.ease)..(stretch[stretch.len() - 1] + params.ease + 1).min(m.len());
             side[reach].iter_mut().for_each(|x| *x = s);
+        }
+        if needed.iter().all(|n| *n == Vec3::ZERO) {
+            break;
         }
         for (f, eased) in ease_corrections(&needed, params.ease, &may_touch).into_iter().enumerate() {
             out.root[f] += across[f] * side[f] * eased.x;
@@ -110,6 +116,10 @@ pub fn sidestep(m: &Motion, grid: &Grid, params: Sidestep, touchable: &[bool]) -
 /// Rounds of shifting, each on the frames the ones before left touching.
 const ROUNDS: usize = 3;
 
+/// How much a joint inside geometry counts against one only within `margin` of it: in a
+/// passage too narrow to keep the margin on both sides, the body keeps its joints out.
+const INSIDE: u32 = 100;
+
 /// Sorted frames split where more than `gap` frames lie between two of them.
 fn stretches(frames: &[usize], gap: usize) -> Vec<Vec<usize>> {
     let mut out: Vec<Vec<usize>> = Vec::new();
@@ -122,11 +132,22 @@ fn stretches(frames: &[usize], gap: usize) -> Vec<Vec<usize>> {
     out
 }
 
-/// The least length of shift, in `STEP`s up to `max_shift`, that leaves none of the body's
-/// joints in geometry (`blocked(length)` counts those left); `max_shift` where none does.
-fn least_clearing_shift(max_shift: f32, blocked: impl Fn(f32) -> usize) -> f32 {
-    let lengths = (max_shift / STEP).floor() as usize;
-    (1..=lengths).map(|l| l as f32 * STEP).find(|&l| blocked(l) == 0).unwrap_or(max_shift)
+/// The least length of shift, in `STEP`s up to `max_shift`, that leaves the body touching
+/// nothing (`touching(length)` weighs what it still touches), or else the one that leaves it
+/// touching least (none at all, where moving makes it no better); with what it leaves.
+fn least_touching_shift(max_shift: f32, touching: impl Fn(f32) -> u32) -> (u32, f32) {
+    let mut best = (touching(0.0), 0.0);
+    for l in 1..=(max_shift / STEP).floor() as usize {
+        if best.0 == 0 {
+            break;
+        }
+        let length = l as f32 * STEP;
+        let left = touching(length);
+        if left < best.0 {
+            best = (left, length);
+        }
+    }
+    best
 }
 
 #[cfg(test)]
@@ -141,7 +162,16 @@ mod tests {
 
     #[test]
     fn the_least_shift_is_the_first_step_that_clears() {
-        assert!((least_clearing_shift(0.3, |l| (l < 0.07) as usize) - 0.08).abs() < 1e-6);
-        assert_eq!(least_clearing_shift(0.3, |_| 1), 0.3);
+        let (left, length) = least_touching_shift(0.3, |l| (l < 0.07) as u32);
+        assert_eq!(left, 0);
+        assert!((length - 0.08).abs() < 1e-6);
+    }
+
+    #[test]
+    fn where_nothing_clears_the_shift_is_the_one_that_touches_least_and_never_worse_than_none() {
+        // Narrow passage: a wall a joint is in on one side, the margin of another on the other.
+        let (left, length) = least_touching_shift(0.3, |l| if l < 0.05 { INSIDE } else if l < 0.15 { 1 } else { INSIDE });
+        assert_eq!((left, (length * 100.0).round()), (1, 6.0));
+        assert_eq!(least_touching_shift(0.3, |l| if l == 0.0 { 1 } else { 2 }), (1, 0.0));
     }
 }
