@@ -66,7 +66,7 @@ fn sidestep(m: Motion, grid: Option<&Grid>) -> Motion {
         Some(grid) if std::env::var("SIDESTEP").map_or(true, |v| v != "0") => {
             let (m, r) = choreo::engine::sidestep::sidestep(&m, grid, Default::default(), &[]);
             if r.frames_before > 0 {
-                println!("    sidestep: {} frames with the body in geometry before, {} after; longest shift {:.2} m", r.frames_before, r.frames_after, r.longest_shift);
+                println!("    sidestep: {} frames with the body in geometry before, {} after; longest shift {:.2} m, changing at up to {:.2} m/s", r.frames_before, r.frames_after, r.longest_shift, r.fastest_shift);
             }
             m
         }

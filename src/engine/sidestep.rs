@@ -53,8 +53,9 @@ pub struct SidestepReport {
     /// Frames with the body (margin included) in geometry before the pass, and after it.
     pub frames_before: usize,
     pub frames_after: usize,
-    /// The longest shift applied, metres.
+    /// The longest shift applied, metres, and the fastest it changes, m/s.
     pub longest_shift: f32,
+    pub fastest_shift: f32,
 }
 
 /// The motion moved aside where its body would be in `grid`'s geometry. Only frames with
@@ -91,10 +92,19 @@ pub fn sidestep(m: &Motion, grid: &Grid, params: Sidestep, touchable: &[bool]) -
                     least_touching_shift(params.max_shift, |l| touching(&points, across[f] * s * l))
                 }).collect()
             };
-            // The side that leaves less touching, then the one whose worst frame moves less.
+            // The side an earlier round moved these frames to, so that rounds never undo each
+            // other; else the side that leaves less touching, then the one whose worst frame
+            // moves less.
+            let moved: f32 = stretch.iter().map(|&f| (out.root[f] - m.root[f]).dot(across[f])).sum();
             let cost = |ls: &[(u32, f32)]| (ls.iter().map(|l| l.0).sum::<u32>(), ls.iter().map(|l| l.1).fold(0.0, f32::max));
-            let (left, right) = (shifts(1.0), shifts(-1.0));
-            let (s, ls) = if cost(&right).partial_cmp(&cost(&left)) == Some(std::cmp::Ordering::Less) { (-1.0, right) } else { (1.0, left) };
+            let s = if moved.abs() > 1e-4 {
+                moved.signum()
+            } else if cost(&shifts(-1.0)).partial_cmp(&cost(&shifts(1.0))) == Some(std::cmp::Ordering::Less) {
+                -1.0
+            } else {
+                1.0
+            };
+            let ls = shifts(s);
             for (&f, (_, l)) in stretch.iter().zip(ls) {
                 needed[f] = Vec3::X * l;
             }
@@ -109,12 +119,14 @@ pub fn sidestep(m: &Motion, grid: &Grid, params: Sidestep, touchable: &[bool]) -
         }
         hit = hits(&out);
     }
-    let longest_shift = out.root.iter().zip(&m.root).map(|(a, b)| a.distance(*b)).fold(0.0, f32::max);
-    (out, SidestepReport { frames_before, frames_after: hit.len(), longest_shift })
+    let shift: Vec<Vec3> = out.root.iter().zip(&m.root).map(|(a, b)| *a - *b).collect();
+    let longest_shift = shift.iter().map(|s| s.length()).fold(0.0, f32::max);
+    let fastest_shift = shift.windows(2).map(|w| w[1].distance(w[0]) * m.fps).fold(0.0, f32::max);
+    (out, SidestepReport { frames_before, frames_after: hit.len(), longest_shift, fastest_shift })
 }
 
 /// Rounds of shifting, each on the frames the ones before left touching.
-const ROUNDS: usize = 3;
+const ROUNDS: usize = 4;
 
 /// How much a joint inside geometry counts against one only within `margin` of it: in a
 /// passage too narrow to keep the margin on both sides, the body keeps its joints out.
