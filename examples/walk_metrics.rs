@@ -32,7 +32,7 @@ impl Rng {
 fn params() -> WalkParams {
     let env = |k: &str| std::env::var(k).ok().and_then(|v| v.parse::<f32>().ok());
     let d = WalkParams::default();
-    WalkParams { switch_radius: env("SWITCH").unwrap_or(d.switch_radius), blend: env("BLEND").unwrap_or(d.blend), stride: env("STRIDE").map_or(d.stride, |s| s as usize), lookahead: env("LOOKAHEAD").unwrap_or(d.lookahead), steer_lookahead: env("STEER").unwrap_or(d.steer_lookahead), pace_floor: env("PACE_FLOOR").unwrap_or(d.pace_floor), ..d }
+    WalkParams { switch_radius: env("SWITCH").unwrap_or(d.switch_radius), blend: env("BLEND").unwrap_or(d.blend), stride: env("STRIDE").map_or(d.stride, |s| s as usize), lookahead: env("LOOKAHEAD").unwrap_or(d.lookahead), steer_lookahead: env("STEER").unwrap_or(d.steer_lookahead), pace_floor: env("PACE_FLOOR").unwrap_or(d.pace_floor), max_sideways: env("SIDEWAYS").unwrap_or(d.max_sideways), ..d }
 }
 
 /// Walk `goals` from a seed placed at `start` facing along the path's first segment, as the

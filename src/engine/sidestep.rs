@@ -11,27 +11,32 @@
 //! where they were.
 //!
 //! Per frame, the pelvis, legs, spine, neck, head, collars and shoulders (each with `margin`
-//! around it) are tested against the walking grid's blocking geometry. A body that hits is
-//! moved across its heading (moved along it, it would walk faster or slower than the network
-//! walked), by the least length in `STEP`s up to `max_shift` that clears it. The frames that
-//! hit close together are one stretch, moved to one side: the side whose worst frame needs the
-//! shorter shift. The shifts are then spread over `ease` frames either side, and fade to
-//! nothing towards frames the pass must not touch (an action's approach and hold, where the
-//! body is where the action put it).
+//! around it) are tested against the walking grid's blocking geometry. Round each stretch of
+//! frames that hit (with `ease` frames either side), the body may move across its heading
+//! (moved along it, it would walk faster or slower than the network walked), by whole
+//! `STEP`s up to `max_shift` either way. Which offset each frame takes is chosen for the
+//! whole stretch at once (dynamic programming over frames and offsets): least touching first
+//! (a joint inside geometry far above one only within the margin, so that in a passage too
+//! narrow for the margin the joints still keep out), then the least moving, with the offset
+//! changing by at most `MAX_STEPS_PER_FRAME` steps a frame and starting and ending at none.
+//! The offsets are then rounded with a Gaussian of `SMOOTHING` frames (never below the chosen
+//! offset, which clears the body). Frames the pass must
+//! not touch (an action's approach and hold, where the body is where the action put it) keep
+//! no offset.
 
-use super::obstacle::{ease_corrections, point_clear};
 use crate::body::Skeleton;
 use crate::motion::Motion;
 use crate::nav::Grid;
+use super::obstacle::point_clear;
 use glam::Vec3;
 
 #[derive(Clone, Copy, Debug)]
 pub struct Sidestep {
     /// Room (metres) kept around each tested joint: the flesh round it.
     pub margin: f32,
-    /// The longest shift (metres) tried.
+    /// The longest shift (metres) either way.
     pub max_shift: f32,
-    /// Frames over which a shift eases in before and out after the frames that need it.
+    /// Frames either side of the frames that hit over which the body may move.
     pub ease: usize,
 }
 
@@ -41,8 +46,25 @@ impl Default for Sidestep {
     }
 }
 
-/// Resolution of the search for the shortest shift, metres.
-const STEP: f32 = 0.02;
+/// Resolution of the offsets, metres.
+const STEP: f32 = 0.01;
+
+/// The fastest the offset may change, in `STEP`s a frame (3: 0.9 m/s; real walking moves the
+/// pelvis across its heading at up to 0.98 m/s, `examples/body_extent.rs`). The cost of
+/// change (`MOVE_COST`) keeps it to a step a frame, 0.3 m/s, where that is enough.
+const MAX_STEPS_PER_FRAME: usize = 3;
+
+/// σ, in frames, of the Gaussian that rounds the chosen offsets' corners.
+const SMOOTHING: f32 = 2.0;
+
+/// How much a joint inside geometry counts against one only within `margin` of it.
+const INSIDE: f32 = 100.0;
+
+/// What a step of offset held for a frame costs, and a step of change of offset (squared),
+/// against touching (1 for a joint within the margin): small, so that touching always
+/// decides first, and the offsets stay as small and as slow as it allows.
+const HOLD_COST: f32 = 1e-3;
+const MOVE_COST: f32 = 1e-2;
 
 /// The joints tested: all but the elbows, wrists and hands.
 const BODY: [usize; 18] = [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17];
@@ -61,76 +83,69 @@ pub struct SidestepReport {
 /// The motion moved aside where its body would be in `grid`'s geometry. Only frames with
 /// `touchable[f]` (all of them where `touchable` is shorter than the motion) change.
 pub fn sidestep(m: &Motion, grid: &Grid, params: Sidestep, touchable: &[bool]) -> (Motion, SidestepReport) {
-    let skel = Skeleton::get();
+    let body = Body { grid, margin: params.margin, skel: Skeleton::get() };
     let may_touch = |f: usize| touchable.get(f).copied().unwrap_or(true);
-    let touching = |points: &[Vec3], shift: Vec3| -> u32 {
-        points.iter().map(|p| {
-            let p = *p + shift;
-            if grid.is_inside(p) { INSIDE } else { !point_clear(grid, p, params.margin) as u32 }
-        }).sum()
-    };
-    let body_at = |m: &Motion, f: usize| {
-        let pose = m.pose(skel, f);
-        BODY.map(|j| pose.positions[j])
-    };
-    let hits = |m: &Motion| (0..m.len()).filter(|&f| touching(&body_at(m, f), Vec3::ZERO) > 0).collect::<Vec<_>>();
+    let n = m.len();
+    let hit = body.touching_frames(m);
+    let movable: Vec<usize> = hit.iter().copied().filter(|&f| may_touch(f)).collect();
+    let across: Vec<Vec3> = m.rotations.iter().map(|r| Vec3::Y.cross((r[0] * Vec3::Z).with_y(0.0)).normalize_or(Vec3::X)).collect();
+    let steps = (params.max_shift / STEP).floor() as usize;
+    let mut offset = vec![0.0f32; n];
+    for stretch in stretches(&movable, 2 * params.ease) {
+        let frames = stretch[0].saturating_sub(params.ease)..(stretch[stretch.len() - 1] + params.ease + 1).min(n);
+        let cost: Vec<Vec<f32>> = frames.clone().map(|f| {
+            let points = body.points(m, f);
+            (0..=2 * steps).map(|k| {
+                let t = (k as f32 - steps as f32) * STEP;
+                if !may_touch(f) && k != steps { f32::INFINITY } else { body.touching(&points, across[f] * t) + HOLD_COST * (k as f32 - steps as f32).abs() }
+            }).collect()
+        }).collect();
+        let pinned_start = frames.start > 0;
+        let pinned_end = frames.end < n;
+        for (f, k) in frames.clone().zip(cheapest_offsets(&cost, steps, pinned_start, pinned_end)) {
+            offset[f] = (k as f32 - steps as f32) * STEP;
+        }
+    }
+    // Rounded, but never below the chosen offset where that clears the body (at the corners
+    // of a plateau).
+    let offset: Vec<f32> = smoothed(&offset, SMOOTHING).into_iter().zip(&offset).map(|(s, o)| if s * o >= 0.0 && o.abs() > s.abs() { *o } else { s }).collect();
     let mut out = m.clone();
-    let mut hit = hits(&out);
-    let frames_before = hit.len();
-    // Frames between the hits of one stretch move too (eased), so a stretch keeps to one side;
-    // a frame that still touches after a round (the heading turned under it) gets more in the
-    // next.
-    for _ in 0..ROUNDS {
-        let movable: Vec<usize> = hit.iter().copied().filter(|&f| may_touch(f)).collect();
-        let across: Vec<Vec3> = out.rotations.iter().map(|r| Vec3::Y.cross((r[0] * Vec3::Z).with_y(0.0)).normalize_or(Vec3::X)).collect();
-        let mut needed = vec![Vec3::ZERO; m.len()];
-        let mut side = vec![0.0f32; m.len()];
-        for stretch in stretches(&movable, 2 * params.ease) {
-            let shifts = |s: f32| -> Vec<(u32, f32)> {
-                stretch.iter().map(|&f| {
-                    let points = body_at(&out, f);
-                    least_touching_shift(params.max_shift, |l| touching(&points, across[f] * s * l))
-                }).collect()
-            };
-            // The side an earlier round moved these frames to, so that rounds never undo each
-            // other; else the side that leaves less touching, then the one whose worst frame
-            // moves less.
-            let moved: f32 = stretch.iter().map(|&f| (out.root[f] - m.root[f]).dot(across[f])).sum();
-            let cost = |ls: &[(u32, f32)]| (ls.iter().map(|l| l.0).sum::<u32>(), ls.iter().map(|l| l.1).fold(0.0, f32::max));
-            let s = if moved.abs() > 1e-4 {
-                moved.signum()
-            } else if cost(&shifts(-1.0)).partial_cmp(&cost(&shifts(1.0))) == Some(std::cmp::Ordering::Less) {
-                -1.0
-            } else {
-                1.0
-            };
-            let ls = shifts(s);
-            for (&f, (_, l)) in stretch.iter().zip(ls) {
-                needed[f] = Vec3::X * l;
-            }
-            let reach = stretch[0].saturating_sub(params.ease)..(stretch[stretch.len() - 1] + params.ease + 1).min(m.len());
-            side[reach].iter_mut().for_each(|x| *x = s);
-        }
-        if needed.iter().all(|n| *n == Vec3::ZERO) {
-            break;
-        }
-        for (f, eased) in ease_corrections(&needed, params.ease, &may_touch).into_iter().enumerate() {
-            out.root[f] += across[f] * side[f] * eased.x;
-        }
-        hit = hits(&out);
+    for f in (0..n).filter(|&f| may_touch(f)) {
+        out.root[f] += across[f] * offset[f];
     }
     let shift: Vec<Vec3> = out.root.iter().zip(&m.root).map(|(a, b)| *a - *b).collect();
     let longest_shift = shift.iter().map(|s| s.length()).fold(0.0, f32::max);
     let fastest_shift = shift.windows(2).map(|w| w[1].distance(w[0]) * m.fps).fold(0.0, f32::max);
-    (out, SidestepReport { frames_before, frames_after: hit.len(), longest_shift, fastest_shift })
+    let frames_after = body.touching_frames(&out).len();
+    (out, SidestepReport { frames_before: hit.len(), frames_after, longest_shift, fastest_shift })
 }
 
-/// Rounds of shifting, each on the frames the ones before left touching.
-const ROUNDS: usize = 4;
+/// The body's tested joints against the scene's geometry.
+struct Body<'a> {
+    grid: &'a Grid,
+    margin: f32,
+    skel: &'a Skeleton,
+}
 
-/// How much a joint inside geometry counts against one only within `margin` of it: in a
-/// passage too narrow to keep the margin on both sides, the body keeps its joints out.
-const INSIDE: u32 = 100;
+impl Body<'_> {
+    fn points(&self, m: &Motion, f: usize) -> [Vec3; BODY.len()] {
+        let pose = m.pose(self.skel, f);
+        BODY.map(|j| pose.positions[j])
+    }
+
+    /// How much `points` moved by `shift` touch: `INSIDE` for each joint in geometry, 1 for
+    /// each only within the margin of it.
+    fn touching(&self, points: &[Vec3], shift: Vec3) -> f32 {
+        points.iter().map(|p| {
+            let p = *p + shift;
+            if self.grid.is_inside(p) { INSIDE } else if point_clear(self.grid, p, self.margin) { 0.0 } else { 1.0 }
+        }).sum()
+    }
+
+    fn touching_frames(&self, m: &Motion) -> Vec<usize> {
+        (0..m.len()).filter(|&f| self.touching(&self.points(m, f), Vec3::ZERO) > 0.0).collect()
+    }
+}
 
 /// Sorted frames split where more than `gap` frames lie between two of them.
 fn stretches(frames: &[usize], gap: usize) -> Vec<Vec<usize>> {
@@ -144,22 +159,61 @@ fn stretches(frames: &[usize], gap: usize) -> Vec<Vec<usize>> {
     out
 }
 
-/// The least length of shift, in `STEP`s up to `max_shift`, that leaves the body touching
-/// nothing (`touching(length)` weighs what it still touches), or else the one that leaves it
-/// touching least (none at all, where moving makes it no better); with what it leaves.
-fn least_touching_shift(max_shift: f32, touching: impl Fn(f32) -> u32) -> (u32, f32) {
-    let mut best = (touching(0.0), 0.0);
-    for l in 1..=(max_shift / STEP).floor() as usize {
-        if best.0 == 0 {
-            break;
-        }
-        let length = l as f32 * STEP;
-        let left = touching(length);
-        if left < best.0 {
-            best = (left, length);
-        }
+/// The offset (index into each frame's `cost`, `zero` being no offset) of every frame that
+/// minimises the summed costs plus `MOVE_COST` per squared step of change between frames,
+/// changing by at most `MAX_STEPS_PER_FRAME` a frame; starting (ending) from no offset on the
+/// frame before (after) where `pinned_start` (`pinned_end`).
+fn cheapest_offsets(cost: &[Vec<f32>], zero: usize, pinned_start: bool, pinned_end: bool) -> Vec<usize> {
+    let (n, states) = (cost.len(), cost.first().map_or(0, |c| c.len()));
+    if n == 0 {
+        return Vec::new();
     }
-    best
+    let reachable = |from: usize, to: usize| from.abs_diff(to) <= MAX_STEPS_PER_FRAME;
+    let move_cost = |from: usize, to: usize| MOVE_COST * (from.abs_diff(to) as f32).powi(2);
+    let mut total: Vec<f32> = (0..states).map(|k| {
+        let entry = if pinned_start { if reachable(zero, k) { move_cost(zero, k) } else { f32::INFINITY } } else { 0.0 };
+        entry + cost[0][k]
+    }).collect();
+    let mut back = vec![vec![0usize; states]; n];
+    for f in 1..n {
+        let mut next = vec![f32::INFINITY; states];
+        for k in 0..states {
+            let lo = k.saturating_sub(MAX_STEPS_PER_FRAME);
+            let hi = (k + MAX_STEPS_PER_FRAME).min(states - 1);
+            for j in lo..=hi {
+                let c = total[j] + move_cost(j, k);
+                if c < next[k] {
+                    next[k] = c;
+                    back[f][k] = j;
+                }
+            }
+            next[k] += cost[f][k];
+        }
+        total = next;
+    }
+    let exit = |k: usize| if pinned_end { if reachable(k, zero) { move_cost(k, zero) } else { f32::INFINITY } } else { 0.0 };
+    let mut k = (0..states).min_by(|&a, &b| (total[a] + exit(a)).total_cmp(&(total[b] + exit(b)))).unwrap_or(zero);
+    let mut path = vec![0; n];
+    for f in (0..n).rev() {
+        path[f] = k;
+        k = back[f][k];
+    }
+    path
+}
+
+/// `x` smoothed with a Gaussian of σ `sigma` samples, the ends held.
+fn smoothed(x: &[f32], sigma: f32) -> Vec<f32> {
+    let r = (3.0 * sigma).ceil() as isize;
+    let w: Vec<f32> = (-r..=r).map(|d| (-(d * d) as f32 / (2.0 * sigma * sigma)).exp()).collect();
+    (0..x.len() as isize).map(|i| {
+        let (mut s, mut ws) = (0.0, 0.0);
+        for (d, wd) in (-r..=r).zip(&w) {
+            let j = (i + d).clamp(0, x.len() as isize - 1) as usize;
+            s += x[j] * wd;
+            ws += wd;
+        }
+        s / ws
+    }).collect()
 }
 
 #[cfg(test)]
@@ -172,18 +226,29 @@ mod tests {
         assert!(stretches(&[], 10).is_empty());
     }
 
-    #[test]
-    fn the_least_shift_is_the_first_step_that_clears() {
-        let (left, length) = least_touching_shift(0.3, |l| (l < 0.07) as u32);
-        assert_eq!(left, 0);
-        assert!((length - 0.08).abs() < 1e-6);
+    /// Offsets -2..=2 (index 2 is none); `wall` frames touch at offsets below +2.
+    fn costs(frames: usize, wall: std::ops::Range<usize>) -> Vec<Vec<f32>> {
+        (0..frames).map(|f| (0..5).map(|k| if wall.contains(&f) && k < 4 { INSIDE } else { HOLD_COST * (k as f32 - 2.0).abs() }).collect()).collect()
     }
 
     #[test]
-    fn where_nothing_clears_the_shift_is_the_one_that_touches_least_and_never_worse_than_none() {
-        // Narrow passage: a wall a joint is in on one side, the margin of another on the other.
-        let (left, length) = least_touching_shift(0.3, |l| if l < 0.05 { INSIDE } else if l < 0.15 { 1 } else { INSIDE });
-        assert_eq!((left, (length * 100.0).round()), (1, 6.0));
-        assert_eq!(least_touching_shift(0.3, |l| if l == 0.0 { 1 } else { 2 }), (1, 0.0));
+    fn the_cheapest_offsets_clear_the_frames_that_touch_and_come_back_to_none() {
+        let path = cheapest_offsets(&costs(12, 5..7), 2, true, true);
+        assert_eq!(path[5..7], [4, 4]);
+        assert_eq!((path[0], path[11]), (2, 2));
+        assert!(path.windows(2).all(|w| w[0].abs_diff(w[1]) <= MAX_STEPS_PER_FRAME));
+    }
+
+    #[test]
+    fn where_nothing_clears_the_offsets_touch_least_and_never_move_for_nothing() {
+        let everywhere: Vec<Vec<f32>> = (0..6).map(|_| vec![INSIDE; 5]).collect();
+        assert!(cheapest_offsets(&everywhere, 2, true, true).iter().all(|&k| k == 2));
+    }
+
+    #[test]
+    fn smoothing_keeps_a_constant_and_rounds_a_step() {
+        assert!(smoothed(&[0.3; 9], 2.0).iter().all(|v| (v - 0.3).abs() < 1e-6));
+        let s = smoothed(&[0.0, 0.0, 0.0, 0.0, 1.0, 1.0, 1.0, 1.0], 1.0);
+        assert!(s.windows(2).all(|w| w[1] >= w[0]) && s[0] < 0.01 && s[7] > 0.99);
     }
 }

@@ -42,11 +42,19 @@ pub struct WalkParams {
     /// Its data has slow walks too, and a walk that slowed into one stayed in it: on a 200 m
     /// loop the pace held 1.3–1.5 m/s for 155 s, then fell to 0.2–0.4 m/s for good.
     pub pace_floor: f32,
+    /// The fastest (m/s) the pelvis may move across its heading from one generated frame to
+    /// the next, on the frames WalkNet reads back too (0: as fast as the network moves it).
+    /// WalkNet's own frames jitter sideways by ±1–9 m/s, and at a corner the jitter can add up
+    /// to a skid: its heading turns while its pelvis slides on the old way, 0.4–0.6 m off the
+    /// path and into a table or through a door's jamb (`walk_metrics` seeds 123 and 89). Real
+    /// walking never moves the pelvis across its heading faster than 0.98 m/s over the 175
+    /// Bandai walking clips (`examples/body_extent.rs`).
+    pub max_sideways: f32,
 }
 
 impl Default for WalkParams {
     fn default() -> Self {
-        WalkParams { switch_radius: 0.5, max_frames_per_goal: 300, blend: 0.0, stride: 1, lookahead: 1.5, steer_lookahead: 0.75, pace_floor: 0.8 }
+        WalkParams { switch_radius: 0.5, max_frames_per_goal: 300, blend: 0.0, stride: 1, lookahead: 1.5, steer_lookahead: 0.75, pace_floor: 0.8, max_sideways: 1.0 }
     }
 }
 
@@ -147,6 +155,17 @@ impl WalkModel {
             })
             .collect())
     }
+}
+
+/// `root`, the pelvis one frame after `previous`, moved back along the body's sideways axis
+/// (of `facing`, the root rotation) to within `max` metres of it that way (`max` 0: as it is).
+fn capped_sideways(previous: glam::Vec3, root: glam::Vec3, facing: glam::Quat, max: f32) -> glam::Vec3 {
+    if max <= 0.0 {
+        return root;
+    }
+    let across = glam::Vec3::Y.cross((facing * glam::Vec3::Z).with_y(0.0)).normalize_or_zero();
+    let sideways = (root - previous).dot(across);
+    root - across * (sideways - sideways.clamp(-max, max))
 }
 
 /// A goal the body has walked past counts as reached within this distance (metres).
@@ -273,6 +292,7 @@ pub fn follow(model: &WalkModel, seed: &Motion, goals: &[Goal], params: WalkPara
             weights.remove(0);
             weights.push(0.0);
             let (root, rot) = decode_frame(&mean);
+            let root = capped_sideways(feed.root[feed.len() - 1], root, rot[0], params.max_sideways / feed.fps);
             feed.push(root, rot);
             let (mut root, mut rot) = (root, rot);
             if std::mem::take(&mut refreshed) {
