@@ -64,7 +64,10 @@ fn walk(model: &WalkModel, start: Vec3, facing: Vec3, goals: &[Goal], floor: f32
 fn sidestep(m: Motion, grid: Option<&Grid>) -> Motion {
     match grid {
         Some(grid) if std::env::var("SIDESTEP").map_or(true, |v| v != "0") => {
-            let (m, r) = choreo::engine::sidestep::sidestep(&m, grid, Default::default(), &[]);
+            let d = choreo::engine::sidestep::Sidestep::default();
+            let env = |k: &str| std::env::var(k).ok().and_then(|v| v.parse::<f32>().ok());
+            let pass = choreo::engine::sidestep::Sidestep { max_shift: env("SIDESTEP_MAX").unwrap_or(d.max_shift), margin: env("SIDESTEP_MARGIN").unwrap_or(d.margin), ..d };
+            let (m, r) = choreo::engine::sidestep::sidestep(&m, grid, pass, &[]);
             if r.frames_before > 0 {
                 println!("    sidestep: {} frames with the body in geometry before, {} after; longest shift {:.2} m, changing at up to {:.2} m/s", r.frames_before, r.frames_after, r.longest_shift, r.fastest_shift);
             }

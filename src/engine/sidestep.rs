@@ -42,7 +42,7 @@ pub struct Sidestep {
 
 impl Default for Sidestep {
     fn default() -> Self {
-        Sidestep { margin: 0.03, max_shift: 0.3, ease: 15 }
+        Sidestep { margin: 0.03, max_shift: 0.4, ease: 15 }
     }
 }
 

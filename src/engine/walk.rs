@@ -354,3 +354,22 @@ pub fn place_seed(seed: &Motion, position: glam::Vec3, facing: glam::Vec3) -> Mo
     let target = Canonical::of_goal(position, facing);
     target.invert(&at_origin)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::{Quat, Vec3};
+
+    #[test]
+    fn a_sideways_slide_is_capped_and_walking_forward_is_not() {
+        let facing = Quat::IDENTITY; // +Z
+        let from = Vec3::new(1.0, 0.9, 2.0);
+        let slid = capped_sideways(from, from + Vec3::new(0.1, 0.0, 0.05), facing, 0.03);
+        assert!((slid - (from + Vec3::new(0.03, 0.0, 0.05))).length() < 1e-6, "{slid}");
+        let back = capped_sideways(from, from + Vec3::new(-0.1, 0.01, 0.05), facing, 0.03);
+        assert!((back - (from + Vec3::new(-0.03, 0.01, 0.05))).length() < 1e-6, "{back}");
+        let forward = from + Vec3::new(0.01, 0.0, 0.05);
+        assert_eq!(capped_sideways(from, forward, facing, 0.03), forward);
+        assert_eq!(capped_sideways(from, from + Vec3::X, facing, 0.0), from + Vec3::X);
+    }
+}
