@@ -293,6 +293,16 @@ fn long_loop(model: &WalkModel, metres: f32, start: usize) -> LoopSkate {
     for lap in which {
         let d: Vec<f32> = (lap * per_lap..((lap + 1) * per_lap).min(switch_at.len())).map(miss).collect();
         println!("  lap {}: goals missed by {:.3} m mean, {:.3} m max", lap + 1, d.iter().sum::<f32>() / d.len().max(1) as f32, d.iter().copied().fold(0.0, f32::max));
+        if std::env::var("DEBUG").is_ok() {
+            for (i, miss) in d.iter().enumerate().filter(|(_, m)| **m > 0.2) {
+                let gi = lap * per_lap + i;
+                println!("    goal {gi} at {:?} (tangent {:?}) missed by {miss:.3} m, frames {}..{}", goals[gi].position, goals[gi].tangent, switch_at[gi.saturating_sub(1)], switch_at.get(gi + 1).copied().unwrap_or(m.len()));
+                let (a, b) = (switch_at[gi.saturating_sub(1)].saturating_sub(30), switch_at.get(gi + 1).copied().unwrap_or(m.len()));
+                let track: Vec<String> = (a..b).step_by(3).map(|f| format!("({:.2},{:.2})", m.root[f].x, m.root[f].z)).collect();
+                println!("      track: {}", track.join(" "));
+                println!("      last frames: {:?}; motion has {} frames", &m.root[m.len() - 4..], m.len());
+            }
+        }
     }
     let minute = 1800.min(m.len() / 2);
     let part = |a: usize, b: usize| evaluate(&Motion { fps: m.fps, root: m.root[a..b].to_vec(), rotations: m.rotations[a..b].to_vec() }, 0.0, None, None, None);
@@ -342,8 +352,10 @@ fn main() {
         // A closed loop is chaotic: a rounding difference early on gives another last
         // minute. `--loops N` walks N loops, each starting at another goal of the lap.
         let per_lap = loop_goals(loop_m, 0).1;
-        let runs: Vec<LoopSkate> = (0..loops).map(|i| long_loop(&model, loop_m, i * per_lap / loops)).collect();
-        if loops > 1 {
+        // `LOOP=I`: only the I-th of the `--loops` loops.
+        let only: Option<usize> = std::env::var("LOOP").ok().and_then(|v| v.parse().ok());
+        let runs: Vec<LoopSkate> = (0..loops).filter(|i| only.is_none_or(|o| o == *i)).map(|i| long_loop(&model, loop_m, i * per_lap / loops)).collect();
+        if runs.len() > 1 {
             let n = runs.len() as f32;
             let mean = |f: &dyn Fn(&LoopSkate) -> f32| runs.iter().map(f).sum::<f32>() / n;
             let worse = runs.iter().filter(|r| r.last.0 > r.first.0).count();
