@@ -4,40 +4,22 @@
 
 use choreo::body::{Skeleton, JOINTS};
 use choreo::engine::arms::{clear_arms, ArmClearance};
-use choreo::engine::walk::place_seed;
 use choreo::motion::Motion;
-use choreo::nav::{Grid, NavConfig};
+use choreo::nav::Grid;
 use glam::Vec3;
-use std::path::Path;
 
-/// A 12 × 12 m floor with a 20 cm thick wall, 12 m long, along `along` through `at`, its face
-/// there and its thickness on the side `away`.
+mod common;
+use common::obstacles::{floor_with_block, four_seconds_of_walking, frames_inside};
+
+/// The grid of a floor with a 20 cm thick wall, 12 m long and 2.5 m tall, along `along`
+/// through `at`, its face there and its thickness on the side `away`.
 fn corridor(at: Vec3, along: Vec3, away: Vec3) -> Grid {
-    let corner = |s: f32, t: f32, y: f32| at + along * s + away * t + Vec3::Y * y;
-    let mut obj = String::from("o floor\nv -6 0 -6\nv 6 0 -6\nv 6 0 6\nv -6 0 6\nf 1 3 2\nf 1 4 3\no wall\n");
-    for y in [0.0, 2.5] {
-        for (s, t) in [(-6.0, 0.0), (-6.0, 0.2), (6.0, 0.2), (6.0, 0.0)] {
-            let v = corner(s, t, y);
-            obj += &format!("v {} {} {}\n", v.x, v.y, v.z);
-        }
-    }
-    obj += "f 5 6 7\nf 5 7 8\nf 9 11 10\nf 9 12 11\nf 5 9 10\nf 5 10 6\nf 6 10 11\nf 6 11 7\nf 7 11 12\nf 7 12 8\nf 8 12 9\nf 8 9 5\n";
-    let scene = choreo::scene::load::load_bytes("corridor.obj", obj.as_bytes(), None, None).unwrap();
-    Grid::build(&scene, NavConfig::default())
+    let corner = |s: f32, t: f32| at + along * s + away * t;
+    floor_with_block([corner(-6.0, 0.0), corner(-6.0, 0.2), corner(6.0, 0.2), corner(6.0, 0.0)], 2.5)
 }
 
-/// Four seconds of real walking, ending at z = 4 facing +Z.
 fn walk_along_the_wall() -> Motion {
-    let clip = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/mocap/bandai/dataset-2_walk_normal_013.bvh.gz");
-    let m = choreo::data::load_motion(&clip, false).unwrap().motion;
-    let n = m.len().min(120);
-    let m = Motion { fps: m.fps, root: m.root[..n].to_vec(), rotations: m.rotations[..n].to_vec() };
-    place_seed(&m, Vec3::new(0.0, 0.0, 4.0), Vec3::Z)
-}
-
-/// Frames with any joint of the body inside the grid's geometry.
-fn frames_inside(m: &Motion, grid: &Grid) -> usize {
-    m.positions(Skeleton::get()).iter().filter(|p| p.iter().any(|j| grid.is_inside(*j))).count()
+    four_seconds_of_walking()
 }
 
 /// A wall along the walk's line on the body's left, whose face the walk's left arm swings

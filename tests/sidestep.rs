@@ -4,38 +4,21 @@
 
 use choreo::body::{Skeleton, JOINTS};
 use choreo::engine::sidestep::{sidestep, Sidestep};
-use choreo::engine::walk::place_seed;
 use choreo::motion::Motion;
-use choreo::nav::{Grid, NavConfig};
+use choreo::nav::Grid;
 use glam::Vec3;
-use std::path::Path;
 
-/// A 12 × 12 m floor with a crate, `height` tall, over the rectangle spanned by `corner`,
+mod common;
+use common::obstacles::{floor_with_block, four_seconds_of_walking, frames_inside};
+
+/// The grid of a floor with a crate, `height` tall, over the rectangle spanned by `corner`,
 /// `corner + along` and `corner + across`.
 fn crate_beside(corner: Vec3, along: Vec3, across: Vec3, height: f32) -> Grid {
-    let mut obj = String::from("o floor\nv -6 0 -6\nv 6 0 -6\nv 6 0 6\nv -6 0 6\nf 1 3 2\nf 1 4 3\no crate\n");
-    for y in [0.0, height] {
-        for v in [corner, corner + along, corner + along + across, corner + across] {
-            obj += &format!("v {} {} {}\n", v.x, y, v.z);
-        }
-    }
-    obj += "f 5 6 7\nf 5 7 8\nf 9 11 10\nf 9 12 11\nf 5 9 10\nf 5 10 6\nf 6 10 11\nf 6 11 7\nf 7 11 12\nf 7 12 8\nf 8 12 9\nf 8 9 5\n";
-    let scene = choreo::scene::load::load_bytes("crate.obj", obj.as_bytes(), None, None).unwrap();
-    Grid::build(&scene, NavConfig::default())
+    floor_with_block([corner, corner + along, corner + along + across, corner + across], height)
 }
 
-/// Four seconds of real walking, ending at z = 4 facing +Z.
 fn a_walk() -> Motion {
-    let clip = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/mocap/bandai/dataset-2_walk_normal_013.bvh.gz");
-    let m = choreo::data::load_motion(&clip, false).unwrap().motion;
-    let n = m.len().min(120);
-    let m = Motion { fps: m.fps, root: m.root[..n].to_vec(), rotations: m.rotations[..n].to_vec() };
-    place_seed(&m, Vec3::new(0.0, 0.0, 4.0), Vec3::Z)
-}
-
-/// Frames with any joint of the body inside the grid's geometry.
-fn frames_inside(m: &Motion, grid: &Grid) -> usize {
-    m.positions(Skeleton::get()).iter().filter(|p| p.iter().any(|j| grid.is_inside(*j))).count()
+    four_seconds_of_walking()
 }
 
 /// A 0.55 m crate, 0.6 m long, beside the middle of the walk on its left, reaching 5 cm in

@@ -2,6 +2,8 @@
 //! look at what came out.
 #![allow(dead_code)]
 
+pub mod obstacles;
+
 use choreo::lang::{self, Diagnostic, Output};
 use choreo::plan::{Act, Plan, Step, Walk};
 #[allow(unused_imports)]
