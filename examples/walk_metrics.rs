@@ -315,7 +315,8 @@ fn long_loop(model: &WalkModel, metres: f32, start: usize) -> LoopSkate {
     println!("  pace, first minute: {:.2} m/s; last minute: {:.2} m/s", pace(0, minute), pace(m.len() - minute, m.len()));
     println!("  foot skate, first minute: {:.2} cm/frame (toe vertex), {:.2} (toe joint); last minute: {:.2}, {:.2}", first.foot_skate_vertex, first.foot_skate_joint, last.foot_skate_vertex, last.foot_skate_joint);
     println!("  speed: {:.2} ms per frame, real-time ×{:.1}", took * 1e3 / m.len() as f64, m.duration() as f64 / took);
-    let halves = (0..m.len() / HALF_MINUTE).map(|i| part(i * HALF_MINUTE, (i + 1) * HALF_MINUTE).foot_skate_vertex).collect();
+    let halves: Vec<f32> = (0..m.len() / HALF_MINUTE).map(|i| part(i * HALF_MINUTE, (i + 1) * HALF_MINUTE).foot_skate_vertex).collect();
+    println!("  toe-tip skate per half minute: {}", halves.iter().map(|h| format!("{h:.2}")).collect::<Vec<_>>().join(" "));
     LoopSkate { first: (first.foot_skate_vertex, first.foot_skate_joint), last: (last.foot_skate_vertex, last.foot_skate_joint), halves }
 }
 

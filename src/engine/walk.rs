@@ -48,7 +48,9 @@ pub struct WalkParams {
     /// to a skid: its heading turns while its pelvis slides on the old way, 0.4–0.6 m off the
     /// path and into a table or through a door's jamb (`walk_metrics` seeds 123 and 89). Real
     /// walking never moves the pelvis across its heading faster than 0.98 m/s over the 175
-    /// Bandai walking clips (`examples/body_extent.rs`).
+    /// Bandai walking clips (`examples/body_extent.rs`). "Across" is taken on the mean of the
+    /// two frames' headings: on the new frame's alone, a fast turn counted the old way's
+    /// forward motion as sideways and held it back (one 200 m loop of 24 stalled at a corner).
     pub max_sideways: f32,
 }
 
@@ -292,7 +294,7 @@ pub fn follow(model: &WalkModel, seed: &Motion, goals: &[Goal], params: WalkPara
             weights.remove(0);
             weights.push(0.0);
             let (root, rot) = decode_frame(&mean);
-            let root = capped_sideways(feed.root[feed.len() - 1], root, rot[0], params.max_sideways / feed.fps);
+            let root = capped_sideways(feed.root[feed.len() - 1], root, feed.rotations[feed.len() - 1][0].slerp(rot[0], 0.5), params.max_sideways / feed.fps);
             feed.push(root, rot);
             let (mut root, mut rot) = (root, rot);
             if std::mem::take(&mut refreshed) {
