@@ -3,8 +3,8 @@
 //! another hall); seed 7 was used to tune the steering, seeds 3 and 42 were not looked at first.
 //!
 //! `cargo run --release --example walk_metrics -- [CHECKPOINT_DIR] [--paths N] [--seed S] [--loop-m M] [--loops N]`
-//! Environment: `BLEND`, `SWITCH`, `STRIDE`, `LOOKAHEAD`, `STEER`, `PACE_FLOOR`, `SMOOTH`, `LOCK`
-//! override the engine's parameters (`ARMS=0`: no arm clearance pass), `LOCK_SPEED`, `LOCK_SLIDE`, `LOCK_HEIGHT` the contact
+//! Environment: `BLEND`, `SWITCH`, `STRIDE`, `LOOKAHEAD`, `STEER`, `PACE_FLOOR`, `SIDEWAYS`, `ARRIVE`, `SMOOTH`, `LOCK`
+//! override the engine's parameters (`ARMS=0`: no arm clearance pass), `LOCK_SPEED`, `LOCK_SLIDE`, `LOCK_HEIGHT`, `LIFT` (0: no swing lift) the contact
 //! pass's, `SPACING` the distance between goals along a path; `DEBUG=1` lists the frames in
 //! furniture, `DEBUG=2` also each walk's approach to its end, `DEBUG=3` the track of a walk with
 //! frames in furniture.
@@ -32,7 +32,7 @@ impl Rng {
 fn params() -> WalkParams {
     let env = |k: &str| std::env::var(k).ok().and_then(|v| v.parse::<f32>().ok());
     let d = WalkParams::default();
-    WalkParams { switch_radius: env("SWITCH").unwrap_or(d.switch_radius), blend: env("BLEND").unwrap_or(d.blend), stride: env("STRIDE").map_or(d.stride, |s| s as usize), lookahead: env("LOOKAHEAD").unwrap_or(d.lookahead), steer_lookahead: env("STEER").unwrap_or(d.steer_lookahead), pace_floor: env("PACE_FLOOR").unwrap_or(d.pace_floor), max_sideways: env("SIDEWAYS").unwrap_or(d.max_sideways), ..d }
+    WalkParams { switch_radius: env("SWITCH").unwrap_or(d.switch_radius), blend: env("BLEND").unwrap_or(d.blend), stride: env("STRIDE").map_or(d.stride, |s| s as usize), lookahead: env("LOOKAHEAD").unwrap_or(d.lookahead), steer_lookahead: env("STEER").unwrap_or(d.steer_lookahead), pace_floor: env("PACE_FLOOR").unwrap_or(d.pace_floor), max_sideways: env("SIDEWAYS").unwrap_or(d.max_sideways), arrival: env("ARRIVE").unwrap_or(d.arrival), ..d }
 }
 
 /// Walk `goals` from a seed placed at `start` facing along the path's first segment, as the
@@ -53,7 +53,7 @@ fn walk(model: &WalkModel, start: Vec3, facing: Vec3, goals: &[Goal], floor: f32
     if std::env::var("LOCK").map_or(true, |v| v != "0") {
         let env = |k: &str| std::env::var(k).ok().and_then(|v| v.parse::<f32>().ok());
         let d = choreo::engine::contact::FootLock::default();
-        let lock = choreo::engine::contact::FootLock { speed: env("LOCK_SPEED").unwrap_or(d.speed), max_slide: env("LOCK_SLIDE").unwrap_or(d.max_slide), height: env("LOCK_HEIGHT").unwrap_or(d.height), ..d };
+        let lock = choreo::engine::contact::FootLock { speed: env("LOCK_SPEED").unwrap_or(d.speed), max_slide: env("LOCK_SLIDE").unwrap_or(d.max_slide), height: env("LOCK_HEIGHT").unwrap_or(d.height), swing_lift: std::env::var("LIFT").map_or(true, |v| v != "0"), ..d };
         (clear_arms(choreo::engine::contact::lock_feet(&m, floor, lock), grid), reached)
     } else {
         (clear_arms(m, grid), reached)
@@ -255,6 +255,36 @@ struct LoopSkate {
     last: (f32, f32),
     /// Toe-tip skate over each successive half minute of the loop.
     halves: Vec<f32>,
+    /// Per 10 s: toe-tip skate, its part from toes slower than 4 cm a frame, the share of
+    /// frames with the toe tip within H of the floor, their mean toe speed (cm/frame).
+    profile: Vec<[f32; 4]>,
+}
+
+/// `LoopSkate::profile` of a motion walked on a floor at 0.
+fn skate_profile(m: &Motion) -> Vec<[f32; 4]> {
+    let skel = choreo::body::Skeleton::get();
+    let mesh = choreo::body::mesh::BodyMesh::get();
+    let toe = choreo::eval::vertex_track(m, mesh, skel, choreo::eval::right_toe_vertex(mesh));
+    toe.chunks(300)
+        .filter(|c| c.len() == 300)
+        .map(|c| {
+            let (mut all, mut slow, mut low, mut speed) = (0.0, 0.0, 0.0, 0.0);
+            for w in c.windows(2) {
+                let h = w[1].y * 100.0;
+                if h <= choreo::eval::skate::H_CM {
+                    let v = (w[1] - w[0]).with_y(0.0).length() * 100.0;
+                    let s = v * (2.0 - 2f32.powf(h.max(0.0) / choreo::eval::skate::H_CM));
+                    all += s;
+                    if v < 4.0 {
+                        slow += s;
+                    }
+                    low += 1.0;
+                    speed += v;
+                }
+            }
+            [all / 299.0, slow / 299.0, low / 299.0, speed / low.max(1.0)]
+        })
+        .collect()
 }
 
 /// Frames in each stretch of `LoopSkate::halves`.
@@ -317,7 +347,7 @@ fn long_loop(model: &WalkModel, metres: f32, start: usize) -> LoopSkate {
     println!("  speed: {:.2} ms per frame, real-time ×{:.1}", took * 1e3 / m.len() as f64, m.duration() as f64 / took);
     let halves: Vec<f32> = (0..m.len() / HALF_MINUTE).map(|i| part(i * HALF_MINUTE, (i + 1) * HALF_MINUTE).foot_skate_vertex).collect();
     println!("  toe-tip skate per half minute: {}", halves.iter().map(|h| format!("{h:.2}")).collect::<Vec<_>>().join(" "));
-    LoopSkate { first: (first.foot_skate_vertex, first.foot_skate_joint), last: (last.foot_skate_vertex, last.foot_skate_joint), halves }
+    LoopSkate { first: (first.foot_skate_vertex, first.foot_skate_joint), last: (last.foot_skate_vertex, last.foot_skate_joint), halves, profile: skate_profile(&m) }
 }
 
 fn main() {
@@ -376,6 +406,13 @@ fn main() {
             let k = runs.iter().map(|r| r.halves.len()).min().unwrap_or(0);
             let per_half: Vec<String> = (0..k).map(|i| format!("{:.2}", runs.iter().map(|r| r.halves[i]).sum::<f32>() / n)).collect();
             println!("  toe-tip skate per half minute, mean over the loops: {}", per_half.join(" "));
+            if std::env::var("PROFILE").is_ok() {
+                let k = runs.iter().map(|r| r.profile.len()).min().unwrap_or(0);
+                for (q, name) in ["toe-tip skate", "  of it, toes slower than 4 cm/frame", "share of frames within H", "their toe speed cm/frame"].iter().enumerate() {
+                    let row: Vec<String> = (0..k).map(|i| format!("{:.2}", runs.iter().map(|r| r.profile[i][q]).sum::<f32>() / n)).collect();
+                    println!("  per 10 s, {name}: {}", row.join(" "));
+                }
+            }
             if k > 1 {
                 let minutes: Vec<f32> = (0..k).map(|i| 0.5 * i as f32).collect();
                 let mean_t = minutes.iter().sum::<f32>() / k as f32;

@@ -112,6 +112,10 @@ struct EngineArgs {
     /// (0: as fast as WalkNet moves it).
     #[arg(long, default_value_t = crate::engine::walk::WalkParams::default().max_sideways)]
     max_sideways: f32,
+    /// Metres of walking over which a walk's end is bent onto its goal, where WalkNet's own
+    /// walk ends a few centimetres off it (0: not bent).
+    #[arg(long, default_value_t = crate::engine::walk::WalkParams::default().arrival)]
+    arrival: f32,
     /// TransNet weights: a `choreo train transnet` checkpoint folder (default: the shipped assets/models/transnet.safetensors).
     #[arg(long)]
     transnet: Option<PathBuf>,
@@ -121,7 +125,7 @@ impl EngineArgs {
     fn params(&self) -> crate::engine::run::EngineParams {
         let d = crate::engine::run::EngineParams::default();
         crate::engine::run::EngineParams {
-            walk: crate::engine::walk::WalkParams { switch_radius: self.switch_radius, blend: self.blend, lookahead: self.lookahead, steer_lookahead: self.steer_lookahead, pace_floor: self.pace_floor, max_sideways: self.max_sideways, ..d.walk },
+            walk: crate::engine::walk::WalkParams { switch_radius: self.switch_radius, blend: self.blend, lookahead: self.lookahead, steer_lookahead: self.steer_lookahead, pace_floor: self.pace_floor, max_sideways: self.max_sideways, arrival: self.arrival, ..d.walk },
             smoothing: self.smoothing,
             sidestep: if self.no_sidestep { None } else { d.sidestep },
             foot_lock: if self.no_foot_lock { None } else { d.foot_lock },

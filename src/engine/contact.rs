@@ -6,7 +6,9 @@
 //! during the run, and moves the leg there with analytic two-bone IK (hip and knee turn; the
 //! ankle keeps its orientation, so the whole foot moves rigidly). The correction fades in and
 //! out over `blend` frames either side of a contact, and a toe below the floor in a contact is
-//! lifted onto it. The pelvis is not touched.
+//! lifted onto it. Outside its contacts a foot is lifted, the same way, to at least the height
+//! real toes have at its speed (`SWING_CLEARANCE`): WalkNet's swinging toes skim the floor and
+//! dip through it. The pelvis is not touched.
 //!
 //! Height alone is not a contact: WalkNet's toes pass within a few centimetres of the floor in
 //! mid-swing, at 10–20 cm a frame, and contacts found by height ran across whole steps (a run
@@ -30,12 +32,39 @@ pub struct FootLock {
     pub max_slide: f32,
     /// Frames over which a correction fades in before a contact and out after it.
     pub blend: usize,
+    /// Whether a foot in swing is lifted to at least the height real toes have at its speed
+    /// ([`SWING_CLEARANCE`]).
+    pub swing_lift: bool,
 }
 
 impl Default for FootLock {
     fn default() -> Self {
-        FootLock { height: 0.03, speed: 1.2, max_slide: 0.15, blend: 4 }
+        FootLock { height: 0.03, speed: 1.2, max_slide: 0.15, blend: 4, swing_lift: true }
     }
+}
+
+/// The least height (metres) over the floor of a moving toe tip, by its horizontal speed
+/// (m/s), linear between the points: the 10th percentile of the toe tip's height at that
+/// speed over the 175 retargeted Bandai walking clips (`examples/probe_toe_clearance.rs`).
+/// Real toes that move leave the floor at once: over 10 cm a frame only 3 % of real frames
+/// have the toe within 2.5 cm of the floor, against 53 % of WalkNet's, whose swinging toes
+/// skim the floor and pass up to 3 cm through it (the same probe). The skimming is what
+/// most of WalkNet's foot skate is: on the 200 m loops 0.90 of its 0.97 cm/frame comes from
+/// toes faster than a contact (`walk_metrics PROFILE=1`).
+pub const SWING_CLEARANCE: [(f32, f32); 6] = [(0.45, 0.0), (0.75, 0.010), (1.05, 0.016), (1.5, 0.024), (2.4, 0.024), (3.6, 0.030)];
+
+/// The least height of a toe tip moving at `speed` (m/s): [`SWING_CLEARANCE`].
+fn swing_clearance(speed: f32) -> f32 {
+    let t = &SWING_CLEARANCE;
+    if speed <= t[0].0 {
+        return t[0].1;
+    }
+    for w in t.windows(2) {
+        if speed <= w[1].0 {
+            return w[0].1 + (w[1].1 - w[0].1) * (speed - w[0].0) / (w[1].0 - w[0].0);
+        }
+    }
+    t[t.len() - 1].1
 }
 
 /// (hip, knee, ankle, toe joint) of the left and right legs.
@@ -71,12 +100,8 @@ pub fn lock_feet_holding(m: &Motion, floor: f32, params: FootLock, held: &[bool]
 fn corrections(track: &[Vec3], floor: f32, fps: f32, params: FootLock, held: &[bool]) -> Vec<Vec3> {
     let n = track.len();
     let is_held = |i: usize| held.get(i).copied().unwrap_or(false);
-    // Speed by central differences (one-sided at the ends).
-    let speed = |i: usize| {
-        let (a, b) = (i.saturating_sub(1), (i + 1).min(n - 1));
-        if b == a { 0.0 } else { track[b].with_y(0.0).distance(track[a].with_y(0.0)) * fps / (b - a) as f32 }
-    };
-    let planted: Vec<bool> = (0..n).map(|i| track[i].y - floor < params.height && (speed(i) < params.speed || is_held(i))).collect();
+    let speed = speed_of(track, fps);
+    let planted: Vec<bool> = (0..n).map(|i| track[i].y - floor < params.height && (speed[i] < params.speed || is_held(i))).collect();
     let mut offsets = vec![Vec3::ZERO; n];
     let mut runs = Vec::new();
     let mut f = 0;
@@ -126,7 +151,46 @@ fn corrections(track: &[Vec3], floor: f32, fps: f32, params: FootLock, held: &[b
             };
         }
     }
+    if params.swing_lift {
+        lift_swing(track, floor, &planted, &speed, &mut offsets);
+    }
     offsets
+}
+
+/// Horizontal speed (m/s) of a track, by central differences (one-sided at the ends).
+fn speed_of(track: &[Vec3], fps: f32) -> Vec<f32> {
+    let n = track.len();
+    (0..n)
+        .map(|i| {
+            let (a, b) = (i.saturating_sub(1), (i + 1).min(n - 1));
+            if b == a { 0.0 } else { track[b].with_y(0.0).distance(track[a].with_y(0.0)) * fps / (b - a) as f32 }
+        })
+        .collect()
+}
+
+/// Raise the foot, outside its contacts, to the height real toes have at its speed
+/// ([`SWING_CLEARANCE`]), on top of the contact corrections in `offsets`. The lift is
+/// rounded over neighbouring frames (a Gaussian of one frame, never below what a frame needs)
+/// so that a toe's speed changing from frame to frame does not make the foot jump.
+fn lift_swing(track: &[Vec3], floor: f32, planted: &[bool], speed: &[f32], offsets: &mut [Vec3]) {
+    let n = track.len();
+    let need: Vec<f32> = (0..n)
+        .map(|i| if planted[i] { 0.0 } else { (floor + swing_clearance(speed[i]) - (track[i].y + offsets[i].y)).max(0.0) })
+        .collect();
+    let kernel = [0.2420f32, 0.3989, 0.2420];
+    for i in 0..n {
+        if planted[i] {
+            continue;
+        }
+        let (mut s, mut w) = (0.0, 0.0);
+        for (d, k) in kernel.iter().enumerate() {
+            if let Some(j) = (i + d).checked_sub(1).filter(|&j| j < n) {
+                s += k * need[j];
+                w += k;
+            }
+        }
+        offsets[i].y += (s / w).max(need[i]);
+    }
 }
 
 /// Where a contact holds the foot, frame by frame: the mean of where the network put it, or,
@@ -266,15 +330,39 @@ mod tests {
     }
 
     #[test]
-    fn a_toe_that_skims_the_floor_at_swing_speed_is_not_a_contact() {
+    fn a_toe_that_skims_the_floor_at_swing_speed_is_not_pinned_but_lifted_clear_of_it() {
         // The same stance moving 10 cm a frame (3 m/s): a foot in swing, low over the floor.
         let mut m = standing();
         for (i, r) in m.root.iter_mut().enumerate() {
             r.z = i as f32 * 0.1;
         }
+        let skel = Skeleton::get();
+        let mesh = BodyMesh::get();
+        let toe = |m: &Motion, f: usize| mesh.skin_vertex(skel, &m.pose(skel, f), mesh.toe_tip(11));
         let locked = lock_feet(&m, 0.0, FootLock::default());
+        let lifted = swing_clearance(3.0);
+        assert!(lifted > 0.025, "real toes at 3 m/s are over 2.5 cm up");
         for f in 0..m.len() {
-            assert_eq!(locked.rotations[f], m.rotations[f], "frame {f} is left as it is");
+            let (was, is) = (toe(&m, f), toe(&locked, f));
+            assert!(was.y < 0.005, "frame {f}: the toe skims the floor");
+            assert!(is.y > lifted - 1e-3, "frame {f}: the toe is lifted to {lifted} m, not {}", is.y);
+            assert!(is.with_y(0.0).distance(was.with_y(0.0)) < 0.01, "frame {f}: the toe is not held back");
+        }
+        let no_lift = lock_feet(&m, 0.0, FootLock { swing_lift: false, ..FootLock::default() });
+        for f in 0..m.len() {
+            assert_eq!(no_lift.rotations[f], m.rotations[f], "frame {f}: without the lift, left as it is");
+        }
+    }
+
+    #[test]
+    fn the_swing_clearance_rises_with_speed_from_nothing_at_a_contacts_pace() {
+        assert_eq!(swing_clearance(0.0), 0.0);
+        assert_eq!(swing_clearance(0.45), 0.0);
+        let mut last = 0.0;
+        for i in 0..50 {
+            let h = swing_clearance(i as f32 * 0.1);
+            assert!(h >= last && h <= 0.03, "{h} at {} m/s", i as f32 * 0.1);
+            last = h;
         }
     }
 

@@ -52,11 +52,14 @@ pub struct WalkParams {
     /// two frames' headings: on the new frame's alone, a fast turn counted the old way's
     /// forward motion as sideways and held it back (one 200 m loop of 24 stalled at a corner).
     pub max_sideways: f32,
+    /// Metres of walking over which a walk's end is bent onto its last goal
+    /// (`arrival::arrive`; 0: it ends where WalkNet's nearest frame to the goal is).
+    pub arrival: f32,
 }
 
 impl Default for WalkParams {
     fn default() -> Self {
-        WalkParams { switch_radius: 0.5, max_frames_per_goal: 300, blend: 0.0, stride: 1, lookahead: 1.5, steer_lookahead: 0.75, pace_floor: 0.8, max_sideways: 1.0 }
+        WalkParams { switch_radius: 0.5, max_frames_per_goal: 300, blend: 0.0, stride: 1, lookahead: 1.5, steer_lookahead: 0.75, pace_floor: 0.8, max_sideways: 1.0, arrival: 1.0 }
     }
 }
 
@@ -344,7 +347,10 @@ pub fn follow(model: &WalkModel, seed: &Motion, goals: &[Goal], params: WalkPara
             }
         }
     }
-    let out = Motion { fps: m.fps, root: m.root[seed.len()..].to_vec(), rotations: m.rotations[seed.len()..].to_vec() };
+    let mut out = Motion { fps: m.fps, root: m.root[seed.len()..].to_vec(), rotations: m.rotations[seed.len()..].to_vec() };
+    if reached == goals.len() && let Some(last) = goals.last() {
+        super::arrival::arrive(&mut out, last.position, params.arrival);
+    }
     Ok((out, reached))
 }
 
