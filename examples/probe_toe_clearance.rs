@@ -55,6 +55,18 @@ fn main() {
         })
         .collect();
     table(&format!("Bandai clips matching {filter} ({})", files.len()), &real);
+    // The toe joint, over its own 5th-percentile height (as `eval::skate::joint_skate`).
+    let joint = |m: &choreo::motion::Motion| {
+        let t: Vec<Vec3> = m.positions(skel).iter().map(|p| p[11]).collect();
+        let mut h: Vec<f32> = t.iter().map(|p| p.y).collect();
+        h.sort_by(f32::total_cmp);
+        let floor = h[(h.len() - 1) / 20];
+        (t, floor)
+    };
+    if std::env::var("JOINT").is_ok() {
+        let real_joint: Vec<(Vec<Vec3>, f32)> = files.iter().map(|f| joint(&choreo::data::load_motion(f, false).unwrap().motion)).collect();
+        table("the toe joint, same clips", &real_joint);
+    }
     let model = WalkModel::shipped().unwrap();
     let goals: Vec<Goal> = (0..60).map(|i| {
         let a = i as f32 * 0.25;
@@ -70,5 +82,19 @@ fn main() {
     let smoothed = choreo::motion::Motion { fps: all.fps, root: all.root[k..].to_vec(), rotations: all.rotations[k..].to_vec() };
     let locked = choreo::engine::contact::lock_feet(&smoothed, 0.0, Default::default());
     table(&format!("WalkNet, {:.0} s round a circle, smoothed", smoothed.duration()), &[(choreo::eval::vertex_track(&smoothed, mesh, skel, v), 0.0)]);
+    let unlifted = choreo::engine::contact::lock_feet(&smoothed, 0.0, choreo::engine::contact::FootLock { swing_lift: false, ..Default::default() });
+    table("the same, foot-locked without the swing lift", &[(choreo::eval::vertex_track(&unlifted, mesh, skel, v), 0.0)]);
     table("the same, foot-locked (the engine's output)", &[(choreo::eval::vertex_track(&locked, mesh, skel, v), 0.0)]);
+    if std::env::var("JOINT").is_ok() {
+        table("the toe joint, foot-locked without the swing lift", &[joint(&unlifted)]);
+        table("the toe joint, foot-locked (the engine's output)", &[joint(&locked)]);
+    }
+    // How far the lift moves the feet: the toe tips' rise over the unlifted contact pass.
+    for leg in [10, 11] {
+        let tip = mesh.toe_tip(leg);
+        let (a, b) = (choreo::eval::vertex_track(&unlifted, mesh, skel, tip), choreo::eval::vertex_track(&locked, mesh, skel, tip));
+        let rise: Vec<f32> = a.iter().zip(&b).map(|(p, q)| 100.0 * (q.y - p.y)).collect();
+        let lifted: Vec<f32> = rise.iter().copied().filter(|r| *r > 0.01).collect();
+        println!("toe tip {leg}: lifted in {:.0} % of frames, by {:.1} cm on average there, at most {:.1} cm; horizontally moved at most {:.2} cm", 100.0 * lifted.len() as f32 / rise.len() as f32, lifted.iter().sum::<f32>() / lifted.len().max(1) as f32, lifted.iter().copied().fold(0.0, f32::max), a.iter().zip(&b).map(|(p, q)| 100.0 * p.with_y(0.0).distance(q.with_y(0.0))).fold(0.0, f32::max));
+    }
 }

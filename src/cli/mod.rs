@@ -79,6 +79,10 @@ struct EngineArgs {
     /// Leave the network's foot contacts as they are (no pinning of planted feet).
     #[arg(long)]
     no_foot_lock: bool,
+    /// Leave swinging feet as low as the network has them (no lifting of toes that skim the
+    /// floor to the clearance real walking keeps at their speed).
+    #[arg(long)]
+    no_swing_lift: bool,
     /// Leave the arms as the network swung them, even where a hand passes through a wall or
     /// furniture (no turning in at the shoulder).
     #[arg(long)]
@@ -128,7 +132,7 @@ impl EngineArgs {
             walk: crate::engine::walk::WalkParams { switch_radius: self.switch_radius, blend: self.blend, lookahead: self.lookahead, steer_lookahead: self.steer_lookahead, pace_floor: self.pace_floor, max_sideways: self.max_sideways, arrival: self.arrival, ..d.walk },
             smoothing: self.smoothing,
             sidestep: if self.no_sidestep { None } else { d.sidestep },
-            foot_lock: if self.no_foot_lock { None } else { d.foot_lock },
+            foot_lock: if self.no_foot_lock { None } else { d.foot_lock.map(|l| crate::engine::contact::FootLock { swing_lift: !self.no_swing_lift, ..l }) },
             arm_clearance: if self.no_arm_clearance { None } else { d.arm_clearance },
         }
     }

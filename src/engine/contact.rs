@@ -32,8 +32,8 @@ pub struct FootLock {
     pub max_slide: f32,
     /// Frames over which a correction fades in before a contact and out after it.
     pub blend: usize,
-    /// Whether a foot in swing is lifted to at least the height real toes have at its speed
-    /// ([`SWING_CLEARANCE`]).
+    /// Whether a foot in swing is lifted to at least the height real feet have at its speed
+    /// (`swing`).
     pub swing_lift: bool,
 }
 
@@ -41,30 +41,6 @@ impl Default for FootLock {
     fn default() -> Self {
         FootLock { height: 0.03, speed: 1.2, max_slide: 0.15, blend: 4, swing_lift: true }
     }
-}
-
-/// The least height (metres) over the floor of a moving toe tip, by its horizontal speed
-/// (m/s), linear between the points: the 10th percentile of the toe tip's height at that
-/// speed over the 175 retargeted Bandai walking clips (`examples/probe_toe_clearance.rs`).
-/// Real toes that move leave the floor at once: over 10 cm a frame only 3 % of real frames
-/// have the toe within 2.5 cm of the floor, against 53 % of WalkNet's, whose swinging toes
-/// skim the floor and pass up to 3 cm through it (the same probe). The skimming is what
-/// most of WalkNet's foot skate is: on the 200 m loops 0.90 of its 0.97 cm/frame comes from
-/// toes faster than a contact (`walk_metrics PROFILE=1`).
-pub const SWING_CLEARANCE: [(f32, f32); 6] = [(0.45, 0.0), (0.75, 0.010), (1.05, 0.016), (1.5, 0.024), (2.4, 0.024), (3.6, 0.030)];
-
-/// The least height of a toe tip moving at `speed` (m/s): [`SWING_CLEARANCE`].
-fn swing_clearance(speed: f32) -> f32 {
-    let t = &SWING_CLEARANCE;
-    if speed <= t[0].0 {
-        return t[0].1;
-    }
-    for w in t.windows(2) {
-        if speed <= w[1].0 {
-            return w[0].1 + (w[1].1 - w[0].1) * (speed - w[0].0) / (w[1].0 - w[0].0);
-        }
-    }
-    t[t.len() - 1].1
 }
 
 /// (hip, knee, ankle, toe joint) of the left and right legs.
@@ -85,7 +61,21 @@ pub fn lock_feet_holding(m: &Motion, floor: f32, params: FootLock, held: &[bool]
     for leg in LEGS {
         let toe = mesh.toe_tip(leg[3]);
         let track: Vec<Vec3> = (0..m.len()).map(|f| mesh.skin_vertex(skel, &out.pose(skel, f), toe)).collect();
-        let offsets = corrections(&track, floor, m.fps, params, held);
+        let (mut offsets, planted) = corrections(&track, floor, m.fps, params, held);
+        if params.swing_lift {
+            let joint: Vec<Vec3> = (0..m.len()).map(|f| out.pose(skel, f).positions[leg[3]]).collect();
+            // The toe joint's floor: its height where the foot is planted (it sits above the sole).
+            let mut flat: Vec<f32> = joint.iter().zip(&planted).filter(|(_, p)| **p).map(|(j, _)| j.y).collect();
+            flat.sort_by(f32::total_cmp);
+            let mut points = vec![super::swing::Point { track: &track, floor, clearance: &super::swing::TOE_TIP }];
+            if let Some(h) = flat.get(flat.len() / 2) {
+                points.push(super::swing::Point { track: &joint, floor: *h, clearance: &super::swing::TOE_JOINT });
+            }
+            let current: Vec<f32> = offsets.iter().map(|o| o.y).collect();
+            for (o, up) in offsets.iter_mut().zip(super::swing::lift(&points, m.fps, &planted, &current)) {
+                o.y += up;
+            }
+        }
         for (f, o) in offsets.iter().enumerate() {
             if o.length_squared() > 1e-10 {
                 move_foot(skel, &mut out.rotations[f], out.root[f], leg, *o);
@@ -96,11 +86,11 @@ pub fn lock_feet_holding(m: &Motion, floor: f32, params: FootLock, held: &[bool]
 }
 
 /// Per frame, how far the foot should move: to the contact's pinned point inside a contact,
-/// fading to nothing outside.
-fn corrections(track: &[Vec3], floor: f32, fps: f32, params: FootLock, held: &[bool]) -> Vec<Vec3> {
+/// fading to nothing outside; and which frames are in a contact.
+fn corrections(track: &[Vec3], floor: f32, fps: f32, params: FootLock, held: &[bool]) -> (Vec<Vec3>, Vec<bool>) {
     let n = track.len();
     let is_held = |i: usize| held.get(i).copied().unwrap_or(false);
-    let speed = speed_of(track, fps);
+    let speed = super::swing::speed_of(track, fps);
     let planted: Vec<bool> = (0..n).map(|i| track[i].y - floor < params.height && (speed[i] < params.speed || is_held(i))).collect();
     let mut offsets = vec![Vec3::ZERO; n];
     let mut runs = Vec::new();
@@ -151,46 +141,7 @@ fn corrections(track: &[Vec3], floor: f32, fps: f32, params: FootLock, held: &[b
             };
         }
     }
-    if params.swing_lift {
-        lift_swing(track, floor, &planted, &speed, &mut offsets);
-    }
-    offsets
-}
-
-/// Horizontal speed (m/s) of a track, by central differences (one-sided at the ends).
-fn speed_of(track: &[Vec3], fps: f32) -> Vec<f32> {
-    let n = track.len();
-    (0..n)
-        .map(|i| {
-            let (a, b) = (i.saturating_sub(1), (i + 1).min(n - 1));
-            if b == a { 0.0 } else { track[b].with_y(0.0).distance(track[a].with_y(0.0)) * fps / (b - a) as f32 }
-        })
-        .collect()
-}
-
-/// Raise the foot, outside its contacts, to the height real toes have at its speed
-/// ([`SWING_CLEARANCE`]), on top of the contact corrections in `offsets`. The lift is
-/// rounded over neighbouring frames (a Gaussian of one frame, never below what a frame needs)
-/// so that a toe's speed changing from frame to frame does not make the foot jump.
-fn lift_swing(track: &[Vec3], floor: f32, planted: &[bool], speed: &[f32], offsets: &mut [Vec3]) {
-    let n = track.len();
-    let need: Vec<f32> = (0..n)
-        .map(|i| if planted[i] { 0.0 } else { (floor + swing_clearance(speed[i]) - (track[i].y + offsets[i].y)).max(0.0) })
-        .collect();
-    let kernel = [0.2420f32, 0.3989, 0.2420];
-    for i in 0..n {
-        if planted[i] {
-            continue;
-        }
-        let (mut s, mut w) = (0.0, 0.0);
-        for (d, k) in kernel.iter().enumerate() {
-            if let Some(j) = (i + d).checked_sub(1).filter(|&j| j < n) {
-                s += k * need[j];
-                w += k;
-            }
-        }
-        offsets[i].y += (s / w).max(need[i]);
-    }
+    (offsets, planted)
 }
 
 /// Where a contact holds the foot, frame by frame: the mean of where the network put it, or,
@@ -340,7 +291,7 @@ mod tests {
         let mesh = BodyMesh::get();
         let toe = |m: &Motion, f: usize| mesh.skin_vertex(skel, &m.pose(skel, f), mesh.toe_tip(11));
         let locked = lock_feet(&m, 0.0, FootLock::default());
-        let lifted = swing_clearance(3.0);
+        let lifted = super::super::swing::clearance(&super::super::swing::TOE_TIP, 3.0);
         assert!(lifted > 0.025, "real toes at 3 m/s are over 2.5 cm up");
         for f in 0..m.len() {
             let (was, is) = (toe(&m, f), toe(&locked, f));
@@ -351,18 +302,6 @@ mod tests {
         let no_lift = lock_feet(&m, 0.0, FootLock { swing_lift: false, ..FootLock::default() });
         for f in 0..m.len() {
             assert_eq!(no_lift.rotations[f], m.rotations[f], "frame {f}: without the lift, left as it is");
-        }
-    }
-
-    #[test]
-    fn the_swing_clearance_rises_with_speed_from_nothing_at_a_contacts_pace() {
-        assert_eq!(swing_clearance(0.0), 0.0);
-        assert_eq!(swing_clearance(0.45), 0.0);
-        let mut last = 0.0;
-        for i in 0..50 {
-            let h = swing_clearance(i as f32 * 0.1);
-            assert!(h >= last && h <= 0.03, "{h} at {} m/s", i as f32 * 0.1);
-            last = h;
         }
     }
 

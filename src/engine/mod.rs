@@ -4,7 +4,7 @@
 //! and out of anchor poses with TransNet (`transition`, §3.6); the chaining of walks,
 //! transitions and holds (`run`, §3.7); the joins of infilled frames to the frames on either
 //! side (`continuity`); and the passes over the generated frames (`smooth`,
-//! `sidestep`, `contact`, `arms`; `obstacle` holds what the clearance passes share).
+//! `sidestep`, `contact` with `swing`, `arms`; `obstacle` holds what the clearance passes share).
 
 pub mod run;
 pub mod walk;
@@ -14,6 +14,7 @@ pub mod arms;
 pub mod obstacle;
 pub mod sidestep;
 pub mod contact;
+pub mod swing;
 pub mod continuity;
 pub mod smooth;
 pub mod transition;

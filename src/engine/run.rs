@@ -412,8 +412,8 @@ pub fn run_reporting(plan: &Plan, models: &Models, params: EngineParams, obstacl
             }
         }
     }
-    // A script that ends walking ends standing: where its last walk was going, facing the way
-    // the plan says (WalkNet's walk ends at its closest approach to the goal, up to ~15 cm off).
+    // A script that ends walking ends standing: where its last walk was going (the walk's end
+    // is bent onto it, `arrival`), facing the way the plan says.
     if !standing && let Some(trans) = models.trans.as_ref() {
         let (r, q) = match plan.steps.last() {
             Some(Step::Walk(w)) => standing_pose_at(Vec3::from_array(w.to), Vec3::from_array(w.facing), floor)?,
