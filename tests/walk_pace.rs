@@ -61,7 +61,7 @@ fn a_long_straight_walk_keeps_its_pace_to_the_end() {
 }
 
 #[test]
-fn round_a_corner_the_walk_keeps_close_to_the_path_and_ends_at_its_goal() {
+fn round_a_corner_the_walk_keeps_close_to_the_path_and_ends_on_its_goal() {
     let model = WalkModel::shipped().unwrap();
     // 6 m along +Z, a right angle, 6 m along +X.
     let path = [Vec3::ZERO, Vec3::new(0.0, 0.0, 6.0), Vec3::new(6.0, 0.0, 6.0)];
@@ -75,11 +75,14 @@ fn round_a_corner_the_walk_keeps_close_to_the_path_and_ends_at_its_goal() {
     };
     let (steered, end) = widest(WalkParams::default());
     let (unsteered, _) = widest(WalkParams { steer_lookahead: 0.0, ..WalkParams::default() });
+    let (_, own_end) = widest(WalkParams { arrival: 0.0, ..WalkParams::default() });
     // Measured: 0.35 m steered, 0.39 m not. WalkNet turns at most ~50°/s, so a right angle
     // at walking pace is an arc of a metre or more whichever way it is aimed.
     assert!(steered < 0.4, "{steered:.2} m off the path at most");
     assert!(steered < unsteered, "steered through 0.75 m: {steered:.2} m; aimed at 1.5 m: {unsteered:.2} m");
-    assert!(end < 0.1, "the walk ends {end:.3} m from its goal");
+    // WalkNet's own walk ends on the frame nearest the goal; the engine bends it onto it.
+    assert!(own_end < 0.1, "WalkNet's walk ends {own_end:.3} m from its goal");
+    assert!(end < 1e-3, "the walk ends {end:.4} m from its goal");
 }
 
 #[test]
@@ -100,4 +103,29 @@ fn the_contact_pass_pins_planted_feet_without_dragging_the_legs() {
     assert!(mean < 0.04, "the ankles moved {:.1} cm on average", 100.0 * mean);
     assert!(most <= lock.max_slide + 0.01, "an ankle moved {:.1} cm", 100.0 * most);
     assert!(moved.iter().any(|d| *d > 0.005), "some contact was pinned");
+}
+
+#[test]
+fn the_contact_pass_lifts_swinging_toes_off_the_floor_as_real_feet_leave_it() {
+    let model = WalkModel::shipped().unwrap();
+    let seed = place_seed(&seed_walk(), Vec3::ZERO, Vec3::Z);
+    let (m, _) = follow(&model, &seed, &straight(12), WalkParams::default()).unwrap();
+    let m = choreo::engine::smooth::smooth(&m, choreo::engine::run::DEFAULT_SMOOTHING);
+    let lock = choreo::engine::contact::FootLock::default();
+    let skel = choreo::body::Skeleton::get();
+    let mesh = choreo::body::mesh::BodyMesh::get();
+    let tip = choreo::eval::right_toe_vertex(mesh);
+    // Toe-tip heights of the frames whose toe tip moves faster than 2 m/s (7 cm a frame).
+    let swinging = |m: &Motion| -> Vec<f32> {
+        let t = choreo::eval::vertex_track(m, mesh, skel, tip);
+        t.windows(2).filter(|w| (w[1] - w[0]).with_y(0.0).length() * 30.0 > 2.0).map(|w| w[1].y).collect()
+    };
+    let low = |h: &[f32]| h.iter().filter(|y| **y < 0.02).count() as f32 / h.len() as f32;
+    let unlifted = swinging(&choreo::engine::contact::lock_feet(&m, 0.0, choreo::engine::contact::FootLock { swing_lift: false, ..lock }));
+    let lifted = swinging(&choreo::engine::contact::lock_feet(&m, 0.0, lock));
+    // Measured on this straight walk: 14 % of these frames have the toe tip under 2 cm (on a
+    // circle, more); in real walking 11 % of frames this fast are within 2.5 cm.
+    assert!(low(&unlifted) > 0.1, "WalkNet's toes skim the floor: {:.0} % under 2 cm", 100.0 * low(&unlifted));
+    assert!(low(&lifted) < 0.02, "lifted, {:.0} % are under 2 cm", 100.0 * low(&lifted));
+    assert!(lifted.iter().all(|y| *y > -1e-3), "no swinging toe goes through the floor");
 }
