@@ -2,7 +2,7 @@
 //! transition frames (paper §4.3, right-toe vertex and toe joint), each anchor's keypoint error
 //! over its hold frames, the pelvis and feet while sitting, the joint-speed jump at every join
 //! between phases, the walks' pace, and the real-time factor. `NOLOCK=1` runs without the foot
-//! contact pass; `WALKS=1` prints each walk's pace second by second; `WALKNET=DIR` walks with a
+//! contact pass, `LIFT=0` without its swing lift; `WALKS=1` prints each walk's pace second by second; `WALKNET=DIR` walks with a
 //! WalkNet checkpoint instead of the shipped weights.
 //! `cargo run --release --example chain_metrics -- [TRANSNET_DIR] [--hall SEED] [SCRIPT ...]`
 //! (default: the shipped TransNet, and the example scripts with actions in `scripts/`; with
@@ -59,6 +59,10 @@ fn main() {
         let mut params = if std::env::var_os("NOLOCK").is_some() { EngineParams { foot_lock: None, ..Default::default() } } else { EngineParams::default() };
         if let Some(s) = std::env::var("STEER").ok().and_then(|v| v.parse().ok()) {
             params.walk.steer_lookahead = s;
+        }
+        // `LIFT=0`: the contact pass without the swing lift.
+        if std::env::var("LIFT").is_ok_and(|v| v == "0") {
+            params.foot_lock = params.foot_lock.map(|l| choreo::engine::contact::FootLock { swing_lift: false, ..l });
         }
         // `ARMS=0`: without the arm clearance pass.
         if std::env::var("ARMS").is_ok_and(|v| v == "0") {

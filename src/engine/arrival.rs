@@ -1,7 +1,7 @@
 //! The end of a walk, bent onto its goal. WalkNet walks through goals well but has never
 //! learned to arrive at one (its goals are always ahead of it): a walk ends on the frame
-//! nearest its last goal, which is 2–14 cm off it, and up to 16 cm where the last goal comes
-//! right after a corner (`walk_metrics`, 768 walks). The remaining offset is spread over the
+//! nearest its last goal, a few centimetres off it (within 0.139 m in 767 of 768 walks of
+//! `walk_metrics`, 0.161 m in one whose last goal comes right after a corner). The remaining offset is spread over the
 //! walk's last metres of travel, as motion warping does: the whole body is moved across the
 //! floor by an amount that grows smoothly from nothing to the offset, in step with the
 //! distance walked, so it is added where the body moves anyway and never to a body standing
