@@ -85,12 +85,18 @@ fn round_a_corner_the_walk_keeps_close_to_the_path_and_ends_on_its_goal() {
     assert!(end < 1e-3, "the walk ends {end:.4} m from its goal");
 }
 
-#[test]
-fn the_contact_pass_pins_planted_feet_without_dragging_the_legs() {
+/// 12 m straight ahead from the seed walk, smoothed as the engine smooths it: what the contact
+/// pass gets.
+fn smoothed_straight_walk() -> Motion {
     let model = WalkModel::shipped().unwrap();
     let seed = place_seed(&seed_walk(), Vec3::ZERO, Vec3::Z);
     let (m, _) = follow(&model, &seed, &straight(12), WalkParams::default()).unwrap();
-    let m = choreo::engine::smooth::smooth(&m, choreo::engine::run::DEFAULT_SMOOTHING);
+    choreo::engine::smooth::smooth(&m, choreo::engine::run::DEFAULT_SMOOTHING)
+}
+
+#[test]
+fn the_contact_pass_pins_planted_feet_without_dragging_the_legs() {
+    let m = smoothed_straight_walk();
     let lock = choreo::engine::contact::FootLock::default();
     let locked = choreo::engine::contact::lock_feet(&m, 0.0, lock);
     let skel = choreo::body::Skeleton::get();
@@ -107,10 +113,7 @@ fn the_contact_pass_pins_planted_feet_without_dragging_the_legs() {
 
 #[test]
 fn the_contact_pass_lifts_swinging_toes_off_the_floor_as_real_feet_leave_it() {
-    let model = WalkModel::shipped().unwrap();
-    let seed = place_seed(&seed_walk(), Vec3::ZERO, Vec3::Z);
-    let (m, _) = follow(&model, &seed, &straight(12), WalkParams::default()).unwrap();
-    let m = choreo::engine::smooth::smooth(&m, choreo::engine::run::DEFAULT_SMOOTHING);
+    let m = smoothed_straight_walk();
     let lock = choreo::engine::contact::FootLock::default();
     let skel = choreo::body::Skeleton::get();
     let mesh = choreo::body::mesh::BodyMesh::get();

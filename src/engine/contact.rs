@@ -7,8 +7,8 @@
 //! ankle keeps its orientation, so the whole foot moves rigidly). The correction fades in and
 //! out over `blend` frames either side of a contact, and a toe below the floor in a contact is
 //! lifted onto it. Outside its contacts a foot is lifted, the same way, to at least the height
-//! real toes have at its speed (`SWING_CLEARANCE`): WalkNet's swinging toes skim the floor and
-//! dip through it. The pelvis is not touched.
+//! real feet have at its speed (`swing`): WalkNet's swinging toes skim the floor and dip
+//! through it. Held frames are never lifted. The pelvis is not touched.
 //!
 //! Height alone is not a contact: WalkNet's toes pass within a few centimetres of the floor in
 //! mid-swing, at 10–20 cm a frame, and contacts found by height ran across whole steps (a run
@@ -72,7 +72,9 @@ pub fn lock_feet_holding(m: &Motion, floor: f32, params: FootLock, held: &[bool]
                 points.push(super::swing::Point { track: &joint, floor: *h, clearance: &super::swing::TOE_JOINT });
             }
             let current: Vec<f32> = offsets.iter().map(|o| o.y).collect();
-            for (o, up) in offsets.iter_mut().zip(super::swing::lift(&points, m.fps, &planted, &current)) {
+            // A hold is the anchor pose as the plan wants it, wherever its feet are.
+            let stays: Vec<bool> = planted.iter().enumerate().map(|(i, p)| *p || held.get(i).copied().unwrap_or(false)).collect();
+            for (o, up) in offsets.iter_mut().zip(super::swing::lift(&points, m.fps, &stays, &current)) {
                 o.y += up;
             }
         }

@@ -50,23 +50,24 @@ pub struct Point<'a> {
     pub clearance: &'a [(f32, f32)],
 }
 
-/// Per frame, how far up the foot goes: outside the `planted` frames, what the point that is
-/// lowest against its clearance needs, with the foot already moved up by `raised`. The lift
-/// is rounded over neighbouring frames (a Gaussian of one frame, never below what a frame
-/// needs) so that a speed changing from frame to frame does not make the foot jump.
-pub fn lift(points: &[Point], fps: f32, planted: &[bool], raised: &[f32]) -> Vec<f32> {
-    let n = planted.len();
+/// Per frame, how far up the foot goes: outside the frames that stay (its contacts, and the
+/// holds), what the point that is lowest against its clearance needs, with the foot already
+/// moved up by `raised`. The lift is rounded over neighbouring frames (a Gaussian of one
+/// frame, never below what a frame needs) so that a speed changing from frame to frame does
+/// not make the foot jump.
+pub fn lift(points: &[Point], fps: f32, stays: &[bool], raised: &[f32]) -> Vec<f32> {
+    let n = stays.len();
     let mut need = vec![0.0f32; n];
     for p in points {
         let speed = speed_of(p.track, fps);
-        for i in (0..n).filter(|&i| !planted[i]) {
+        for i in (0..n).filter(|&i| !stays[i]) {
             need[i] = need[i].max(p.floor + clearance(p.clearance, speed[i]) - (p.track[i].y + raised[i]));
         }
     }
     let kernel = [0.2420f32, 0.3989, 0.2420];
     (0..n)
         .map(|i| {
-            if planted[i] {
+            if stays[i] {
                 return 0.0;
             }
             let (mut s, mut w) = (0.0, 0.0);
