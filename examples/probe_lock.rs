@@ -41,12 +41,9 @@ fn main() {
     for ph in p.phases.iter().filter(|ph| matches!(ph.kind, choreo::engine::run::PhaseKind::Into | choreo::engine::run::PhaseKind::Out)) {
         for f in ph.frames.clone().filter(|&f| f > 0) {
             frames += 1;
-            let h = track[f].y - plan.scene.floor_height;
-            if h < 0.025 {
-                let step = track[f].with_y(0.0).distance(track[f - 1].with_y(0.0));
-                let w = step * 100.0 * (2.0 - 2f32.powf(h.max(0.0) / 0.025));
-                if step * p.motion.fps < lock.speed { slow += w } else { fast += w }
-            }
+            let w = choreo::eval::skate::step_skate(track[f - 1], track[f], plan.scene.floor_height);
+            let step = track[f].with_y(0.0).distance(track[f - 1].with_y(0.0));
+            if step * p.motion.fps < lock.speed { slow += w } else { fast += w }
         }
     }
     println!("transition frames {frames}: right toe skate {:.2} cm/frame from toes slower than {} m/s, {:.2} from faster ones", slow / frames as f32, lock.speed, fast / frames as f32);

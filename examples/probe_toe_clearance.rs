@@ -19,9 +19,7 @@ fn table(name: &str, tracks: &[(Vec<Vec3>, f32)]) {
             let h = (w[1].y - floor) * 100.0;
             let b = BANDS.windows(2).position(|b| v >= b[0] && v < b[1]).unwrap();
             by_band[b].push(h);
-            if h <= 2.5 {
-                skate[b] += v * (2.0 - 2f32.powf(h.max(0.0) / 2.5));
-            }
+            skate[b] += choreo::eval::skate::step_skate(w[0], w[1], *floor);
             frames += 1.0;
         }
     }

@@ -273,7 +273,7 @@ fn skate_profile(m: &Motion) -> Vec<[f32; 4]> {
                 let h = w[1].y * 100.0;
                 if h <= choreo::eval::skate::H_CM {
                     let v = (w[1] - w[0]).with_y(0.0).length() * 100.0;
-                    let s = v * (2.0 - 2f32.powf(h.max(0.0) / choreo::eval::skate::H_CM));
+                    let s = choreo::eval::skate::step_skate(w[0], w[1], 0.0);
                     all += s;
                     if v < 4.0 {
                         slow += s;

@@ -108,7 +108,7 @@ pub fn sidestep(m: &Motion, grid: &Grid, params: Sidestep, touchable: &[bool]) -
     }
     // Rounded, but never below the chosen offset where that clears the body (at the corners
     // of a plateau).
-    let offset: Vec<f32> = smoothed(&offset, SMOOTHING).into_iter().zip(&offset).map(|(s, o)| if s * o >= 0.0 && o.abs() > s.abs() { *o } else { s }).collect();
+    let offset: Vec<f32> = super::smooth::smooth_series(&offset, SMOOTHING).into_iter().zip(&offset).map(|(s, o)| if s * o >= 0.0 && o.abs() > s.abs() { *o } else { s }).collect();
     let mut out = m.clone();
     for f in (0..n).filter(|&f| may_touch(f)) {
         out.root[f] += across[f] * offset[f];
@@ -201,21 +201,6 @@ fn cheapest_offsets(cost: &[Vec<f32>], zero: usize, pinned_start: bool, pinned_e
     path
 }
 
-/// `x` smoothed with a Gaussian of σ `sigma` samples, the ends held.
-fn smoothed(x: &[f32], sigma: f32) -> Vec<f32> {
-    let r = (3.0 * sigma).ceil() as isize;
-    let w: Vec<f32> = (-r..=r).map(|d| (-(d * d) as f32 / (2.0 * sigma * sigma)).exp()).collect();
-    (0..x.len() as isize).map(|i| {
-        let (mut s, mut ws) = (0.0, 0.0);
-        for (d, wd) in (-r..=r).zip(&w) {
-            let j = (i + d).clamp(0, x.len() as isize - 1) as usize;
-            s += x[j] * wd;
-            ws += wd;
-        }
-        s / ws
-    }).collect()
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -243,12 +228,5 @@ mod tests {
     fn where_nothing_clears_the_offsets_touch_least_and_never_move_for_nothing() {
         let everywhere: Vec<Vec<f32>> = (0..6).map(|_| vec![INSIDE; 5]).collect();
         assert!(cheapest_offsets(&everywhere, 2, true, true).iter().all(|&k| k == 2));
-    }
-
-    #[test]
-    fn smoothing_keeps_a_constant_and_rounds_a_step() {
-        assert!(smoothed(&[0.3; 9], 2.0).iter().all(|v| (v - 0.3).abs() < 1e-6));
-        let s = smoothed(&[0.0, 0.0, 0.0, 0.0, 1.0, 1.0, 1.0, 1.0], 1.0);
-        assert!(s.windows(2).all(|w| w[1] >= w[0]) && s[0] < 0.01 && s[7] > 0.99);
     }
 }

@@ -19,7 +19,7 @@ pub fn smooth(m: &Motion, sigma: f32) -> Motion {
         return m.clone();
     }
     let reach = (3.0 * sigma).ceil() as isize;
-    let kernel: Vec<f32> = (-reach..=reach).map(|d| (-(d * d) as f32 / (2.0 * sigma * sigma)).exp()).collect();
+    let kernel = gaussian(sigma, reach);
     let n = m.len() as isize;
     let mut out = m.clone();
     for i in 0..n {
@@ -55,9 +55,38 @@ pub fn smooth(m: &Motion, sigma: f32) -> Motion {
     out
 }
 
+/// The weights of a Gaussian of σ `sigma` at offsets −`reach`..=`reach` (not normalized).
+pub fn gaussian(sigma: f32, reach: isize) -> Vec<f32> {
+    (-reach..=reach).map(|d| (-(d * d) as f32 / (2.0 * sigma * sigma)).exp()).collect()
+}
+
+/// A series smoothed with a Gaussian of σ `sigma` samples (truncated at 3σ), the ends held.
+pub fn smooth_series(x: &[f32], sigma: f32) -> Vec<f32> {
+    let r = (3.0 * sigma).ceil() as isize;
+    let w = gaussian(sigma, r);
+    (0..x.len() as isize)
+        .map(|i| {
+            let (mut s, mut ws) = (0.0, 0.0);
+            for (d, wd) in (-r..=r).zip(&w) {
+                let j = (i + d).clamp(0, x.len() as isize - 1) as usize;
+                s += x[j] * wd;
+                ws += wd;
+            }
+            s / ws
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_smoothed_series_keeps_a_constant_and_rounds_a_step() {
+        assert!(smooth_series(&[0.3; 9], 2.0).iter().all(|v| (v - 0.3).abs() < 1e-6));
+        let s = smooth_series(&[0.0, 0.0, 0.0, 0.0, 1.0, 1.0, 1.0, 1.0], 1.0);
+        assert!(s.windows(2).all(|w| w[1] >= w[0]) && s[0] < 0.01 && s[7] > 0.99);
+    }
 
     #[test]
     fn smoothing_keeps_a_steady_motion_and_damps_noise() {

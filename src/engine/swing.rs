@@ -64,7 +64,7 @@ pub fn lift(points: &[Point], fps: f32, stays: &[bool], raised: &[f32]) -> Vec<f
             need[i] = need[i].max(p.floor + clearance(p.clearance, speed[i]) - (p.track[i].y + raised[i]));
         }
     }
-    let kernel = [0.2420f32, 0.3989, 0.2420];
+    let kernel = super::smooth::gaussian(1.0, 1);
     (0..n)
         .map(|i| {
             if stays[i] {

@@ -13,15 +13,17 @@ pub fn foot_skate(track: &[Vec3], floor: f32) -> f32 {
     if track.len() < 2 {
         return 0.0;
     }
-    let mut s = 0.0;
-    for w in track.windows(2) {
-        let h = (w[1].y - floor) * 100.0;
-        if h <= H_CM {
-            let v = (w[1] - w[0]).with_y(0.0).length() * 100.0;
-            s += v * (2.0 - 2f32.powf(h.max(0.0) / H_CM));
-        }
+    track.windows(2).map(|w| step_skate(w[0], w[1], floor)).sum::<f32>() / (track.len() - 1) as f32
+}
+
+/// One frame's term of the skate (cm): the point's horizontal move from `from` to `to`,
+/// weighted by `2 − 2^(h/H)` where it ends at most H over `floor`, else nothing.
+pub fn step_skate(from: Vec3, to: Vec3, floor: f32) -> f32 {
+    let h = (to.y - floor) * 100.0;
+    if h > H_CM {
+        return 0.0;
     }
-    s / (track.len() - 1) as f32
+    (to - from).with_y(0.0).length() * 100.0 * (2.0 - 2f32.powf(h.max(0.0) / H_CM))
 }
 
 /// Skate of a joint track, with the floor at the joint's 5th-percentile height.
