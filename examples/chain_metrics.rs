@@ -49,7 +49,7 @@ fn main() {
     let mesh = BodyMesh::get();
     let toe = choreo::eval::right_toe_vertex(mesh);
     for script in &scripts {
-        let out = compile_path(Path::new(script), &opts);
+        let out = anchored(compile_path(Path::new(script), &opts));
         let Some(plan) = out.plan else {
             println!("{script}: does not compile: {}", out.diagnostics.iter().map(|d| d.message.clone()).collect::<Vec<_>>().join("; "));
             continue;
@@ -168,4 +168,10 @@ fn main() {
         }
         println!("  joins: the largest jump is {:.2}× the fastest joint speed within the neighbouring phases (line {})", worst.0, worst.1);
     }
+}
+
+/// `out` with its anchor poses solved by the shipped prior.
+fn anchored(mut out: choreo::lang::Output) -> choreo::lang::Output {
+    choreo::anchors::solve(&mut out, choreo::ik::AnchorSolver::shipped().expect("the shipped prior loads"));
+    out
 }

@@ -27,7 +27,7 @@ fn main() {
     let json = std::env::args().any(|a| a == "--json");
     let prior = ik::Prior::shipped().unwrap_or_else(|e| panic!("{e}"));
     let scene = choreo::scene::embedded::small_house(None).unwrap();
-    let opts = Options { anchors: false, ..Default::default() };
+    let opts = Options::default();
     let mut cases: Vec<(String, String, Option<f32>)> = Vec::new();
     use choreo::scene::surfaces;
     for (i, o) in scene.objects.iter().enumerate() {

@@ -12,7 +12,7 @@ use std::path::Path;
 
 fn main() {
     let script = std::env::args().nth(1).expect("a script");
-    let out = compile_path(Path::new(&script), &Options::default());
+    let out = anchored(compile_path(Path::new(&script), &Options::default()));
     let plan = out.plan.expect("the script compiles");
     let scene = out.scene.expect("the script has a scene");
     let walk = std::env::var("WALKNET").map_or_else(|_| WalkModel::shipped(), |d| WalkModel::load(Path::new(&d))).unwrap();
@@ -40,4 +40,10 @@ fn main() {
         println!("frame {f}: {phase}: root ({:.2}, {:.2}) {:.2} m from furniture, {:.2} m off the route: {}", r.x, r.z, grid.clearance_at(r), choreo::eval::distance_to_path(r, &route), inside.join(", "));
     }
     println!("{total} frames with a joint inside geometry");
+}
+
+/// `out` with its anchor poses solved by the shipped prior.
+fn anchored(mut out: choreo::lang::Output) -> choreo::lang::Output {
+    choreo::anchors::solve(&mut out, choreo::ik::AnchorSolver::shipped().expect("the shipped prior loads"));
+    out
 }

@@ -7,7 +7,7 @@ use choreo::lang::compile::{compile_source, Options};
 fn main() {
     let path = std::env::args().nth(1).expect("a script");
     let src = std::fs::read_to_string(&path).unwrap();
-    let plan = compile_source(&path, src, None, &Options::default()).plan.expect("compiles");
+    let plan = anchored(compile_source(&path, src, None, &Options::default())).plan.expect("compiles");
     let models = choreo::engine::run::Models { walk: choreo::engine::walk::WalkModel::shipped().unwrap(), trans: Some(choreo::engine::transition::TransModel::shipped().unwrap()) };
     // `LOCK_SPEED`, `LOCK_SLIDE`, `LOCK_HEIGHT` override the contact pass's parameters.
     let env = |k: &str| std::env::var(k).ok().and_then(|v| v.parse::<f32>().ok());
@@ -47,4 +47,10 @@ fn main() {
         }
     }
     println!("transition frames {frames}: right toe skate {:.2} cm/frame from toes slower than {} m/s, {:.2} from faster ones", slow / frames as f32, lock.speed, fast / frames as f32);
+}
+
+/// `out` with its anchor poses solved by the shipped prior.
+fn anchored(mut out: choreo::lang::Output) -> choreo::lang::Output {
+    choreo::anchors::solve(&mut out, choreo::ik::AnchorSolver::shipped().expect("the shipped prior loads"));
+    out
 }

@@ -12,7 +12,7 @@ use std::path::Path;
 
 fn main() {
     let script = std::env::args().nth(1).expect("a script");
-    let out = compile_path(Path::new(&script), &Options::default());
+    let out = anchored(compile_path(Path::new(&script), &Options::default()));
     let plan = out.plan.expect("the script compiles");
     let scene = out.scene.expect("the script has a scene");
     let grid = choreo::nav::Grid::build(&scene, choreo::nav::NavConfig::default());
@@ -49,4 +49,10 @@ fn main() {
             skate
         );
     }
+}
+
+/// `out` with its anchor poses solved by the shipped prior.
+fn anchored(mut out: choreo::lang::Output) -> choreo::lang::Output {
+    choreo::anchors::solve(&mut out, choreo::ik::AnchorSolver::shipped().expect("the shipped prior loads"));
+    out
 }

@@ -7,7 +7,7 @@ use choreo::lang::compile::{compile_source, Options};
 fn main() {
     let path = std::env::args().nth(1).expect("a script");
     let src = std::fs::read_to_string(&path).unwrap();
-    let out = compile_source(&path, src, None, &Options::default());
+    let out = anchored(compile_source(&path, src, None, &Options::default()));
     let plan = out.plan.expect("compiles");
     let models = choreo::engine::run::Models { walk: choreo::engine::walk::WalkModel::shipped().unwrap(), trans: Some(choreo::engine::transition::TransModel::shipped().unwrap()) };
     // `LOCK=0`: without the contact pass; `SMOOTH=0`: without smoothing.
@@ -55,4 +55,10 @@ fn main() {
             }
         }
     }
+}
+
+/// `out` with its anchor poses solved by the shipped prior.
+fn anchored(mut out: choreo::lang::Output) -> choreo::lang::Output {
+    choreo::anchors::solve(&mut out, choreo::ik::AnchorSolver::shipped().expect("the shipped prior loads"));
+    out
 }

@@ -8,12 +8,14 @@
 // Diagnostics travel in `Err` on cold paths; boxing them would only add noise.
 #![allow(clippy::result_large_err)]
 
+pub mod anchors;
 pub mod body;
 pub mod cli;
 pub mod data;
 pub mod engine;
 pub mod eval;
 pub mod export;
+pub mod files;
 pub mod ik;
 pub mod lang;
 pub mod motion;

@@ -60,7 +60,7 @@ fn a_hand_out_of_reach_with_the_feet_wide_apart_is_not_met() {
 #[test]
 fn a_hand_on_the_floor_under_a_standing_pelvis_is_a_diagnostic_at_the_pose() {
     let text = "pose at (3.0, -0.5) {\n  pelvis: here + (0, 0.90, 0)\n  right_hand: here + (-0.1, 0, 0.3)\n  left_foot: here + (0.11, 0, 0)\n  right_foot: here + (-0.11, 0, 0)\n}\n";
-    let out = compile_source("reach.choreo", text.to_string(), None, &Options::default());
+    let out = crate::common::anchored(compile_source("reach.choreo", text.to_string(), None, &Options::default()));
     assert!(out.plan.is_none());
     let d = out.diagnostics.iter().find(|d| d.code == "E0008").unwrap_or_else(|| panic!("{:?}", out.diagnostics));
     assert!(d.message.contains("cannot be posed"), "{}", d.message);
@@ -70,7 +70,7 @@ fn a_hand_on_the_floor_under_a_standing_pelvis_is_a_diagnostic_at_the_pose() {
 
 #[test]
 fn every_action_of_the_plan_carries_its_anchor_and_keypoint_errors() {
-    let out = compile_source("demo.choreo", "walk_to shelf\ngrab at 1.0m\nsit on couch\n".into(), None, &Options::default());
+    let out = crate::common::anchored(compile_source("demo.choreo", "walk_to shelf\ngrab at 1.0m\nsit on couch\n".into(), None, &Options::default()));
     assert!(!out.has_errors(), "{:?}", out.diagnostics);
     let plan = out.plan.unwrap();
     let acts: Vec<_> = plan.steps.iter().filter_map(|s| if let choreo::plan::Step::Act(a) = s { Some(a) } else { None }).collect();

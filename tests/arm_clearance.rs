@@ -8,7 +8,7 @@ use choreo::motion::Motion;
 use choreo::nav::Grid;
 use glam::Vec3;
 
-mod common;
+use crate::common;
 use common::obstacles::{floor_with_block, four_seconds_of_walking, frames_inside};
 
 /// The grid of a floor with a 20 cm thick wall, 12 m long and 2.5 m tall, along `along`

@@ -8,7 +8,7 @@
 //! first frame), so WalkNet walks on at its pace even after an untrained transition, and so
 //! does a walk after a wait; a short walk from a standstill is a TransNet step instead.
 
-mod usd;
+use crate::usd;
 use choreo::engine::run::{run, EngineParams, Models, PhaseKind};
 use choreo::engine::transition::TransModel;
 use choreo::engine::walk::WalkModel;
@@ -34,7 +34,7 @@ fn tiny_transnet(dir: &Path) {
 
 /// `script` compiled on the small house and run with the shipped WalkNet and a tiny TransNet.
 fn run_with_tiny_transnet(name: &str, script: &str) -> (choreo::plan::Plan, choreo::engine::run::Performance) {
-    let plan = compile_source(&format!("{name}.choreo"), script.into(), None, &Options::default()).plan.expect("compiles");
+    let plan = crate::common::anchored(compile_source(&format!("{name}.choreo"), script.into(), None, &Options::default())).plan.expect("compiles");
     let dir = std::env::temp_dir().join(format!("choreo-chain-{name}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     tiny_transnet(&dir);
@@ -141,7 +141,7 @@ fn a_walk_that_sets_off_back_the_way_the_body_came_starts_with_a_turn_on_the_spo
     // From the kitchen table, which the first walk reaches heading south, back north round it
     // to the fridge (the walk of `scripts/tour.choreo` that looped into the kitchen chairs).
     let script = "start at (3.0, -0.5) facing (0, 1)\nwalk_to KitchenTable_01_001 via (5.5, -0.5)\nwalk_to Refrigerator_01_001\n";
-    let plan = compile_source("turn.choreo", script.into(), None, &Options::default()).plan.expect("compiles");
+    let plan = crate::common::anchored(compile_source("turn.choreo", script.into(), None, &Options::default())).plan.expect("compiles");
     let scene = choreo::scene::embedded::small_house(None).unwrap();
     let (p, grid) = run_shipped(&plan, &scene);
     let Some(Step::Walk(back)) = plan.steps.last() else { panic!("the script ends walking") };
@@ -194,7 +194,7 @@ fn a_first_walk_that_sets_off_behind_the_start_facing_starts_with_a_turn_on_the_
 fn after_an_action_a_walk_that_sets_off_behind_it_starts_with_a_smooth_turn_on_the_spot() {
     // `scripts/demo.choreo`: after the grab at the shelf, the walk to the couch sets off back
     // the way the body came (183°); in one transition TransNet turned it by 24° in a frame.
-    let out = choreo::lang::compile::compile_path(&Path::new(env!("CARGO_MANIFEST_DIR")).join("scripts/demo.choreo"), &Options::default());
+    let out = crate::common::anchored(choreo::lang::compile::compile_path(&Path::new(env!("CARGO_MANIFEST_DIR")).join("scripts/demo.choreo"), &Options::default()));
     let plan = out.plan.expect("the demo compiles");
     let (p, _) = run_shipped(&plan, out.scene.as_ref().unwrap());
     let heading = |f: usize| (p.motion.rotations[f][0] * Vec3::Z).with_y(0.0).normalize();

@@ -1,7 +1,7 @@
 //! Each static check, triggered by a script: its code, the text its span points at, and a
 //! help line. Nothing is planned when there is an error.
 
-mod common;
+use crate::common;
 use common::*;
 
 fn check(script: &str, code: &str, span_text: &str) -> choreo::lang::Diagnostic {

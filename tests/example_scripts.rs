@@ -4,7 +4,7 @@
 //! is within 5 cm (a seated pelvis within 10 cm). `scripts/tour.choreo`, walks only, is
 //! tests/walk_engine.rs's.
 
-mod usd;
+use crate::usd;
 use choreo::body::Skeleton;
 use choreo::ik::standing_height;
 use choreo::lang::compile::{compile_path, Options};
@@ -23,7 +23,7 @@ fn runs_and_reaches_every_action(name: &str) {
     let (ok, report) = usd::validate(&out, None);
     assert!(ok, "{name}: {report}");
 
-    let plan = compile_path(&script, &Options::default()).plan.expect("the script compiles");
+    let plan = crate::common::anchored(compile_path(&script, &Options::default())).plan.expect("the script compiles");
     let m = choreo::data::usda::load(&out).unwrap();
     let positions = m.positions(Skeleton::get());
     for step in &plan.steps {

@@ -2,7 +2,7 @@
 //! BVH that choreo's own importer reads back to the same joint positions, and clear errors
 //! for bad clips. The fixtures are real clips (tests/fixtures/mocap, with their licences).
 
-mod usd;
+use crate::usd;
 use usd::validate;
 use choreo::body::mesh::BodyMesh;
 use choreo::body::Skeleton;

@@ -1,7 +1,7 @@
 //! Scripts that name their scene, `use` other files, define aliases and actions, and scene
 //! sidecars that rename, relabel and exclude objects.
 
-mod common;
+use crate::common;
 use common::*;
 use std::path::PathBuf;
 
@@ -36,7 +36,7 @@ fn the_command_line_scene_and_up_axis_override_the_script() {
     let script = d.join("s.choreo");
     std::fs::write(&script, "scene \"missing.obj\" up y\nwalk_to sofa\n").unwrap();
     let opts = choreo::lang::Options { scene: Some(d.join("house.obj")), up: Some(choreo::scene::UpAxis::Z), ..Default::default() };
-    let out = choreo::lang::compile_path(&script, &opts);
+    let out = common::anchored(choreo::lang::compile_path(&script, &opts));
     assert!(!out.has_errors(), "{:?}", out.diagnostics);
 }
 

@@ -1,9 +1,8 @@
 //! Paths stay in free space: every point along a planned path keeps the body's radius from
 //! the geometry that blocks walking, measured against the triangles themselves, not the grid.
 
-mod common;
-#[path = "../examples/common/room.rs"]
-mod room;
+use crate::common;
+use crate::room;
 use room::kenney_room;
 use choreo::nav::{self, Destination, Grid, NavConfig};
 use choreo::scene::surfaces::{SLAB_HIGH, SLAB_LOW};

@@ -1,7 +1,7 @@
 //! A panic on any input is a bug: mutated and random scripts, sidecars and scene files must
 //! all end in a plan or in diagnostics.
 
-mod common;
+use crate::common;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
 /// A small deterministic generator (xorshift), so failures reproduce.
@@ -121,7 +121,7 @@ fn random_bytes_as_scenes_and_sidecars_give_errors_not_panics() {
         }
         let r = catch_unwind(|| {
             let opts = choreo::lang::Options { scene: Some(obj.clone()), ..Default::default() };
-            choreo::lang::compile_source("t.choreo", "walk_to (0.5, 0.5)\nsit on a".into(), None, &opts)
+            crate::common::anchored(choreo::lang::compile_source("t.choreo", "walk_to (0.5, 0.5)\nsit on a".into(), None, &opts))
         });
         assert!(r.is_ok(), "panic on scene {k}");
     }

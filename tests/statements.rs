@@ -1,7 +1,7 @@
 //! Every statement of the language, compiled against the embedded small house, lands in the
 //! plan with the keypoints its heuristic promises.
 
-mod common;
+use crate::common;
 use common::*;
 use choreo::plan::Step;
 use glam::Vec3;

@@ -2,7 +2,7 @@
 //! path starts, every generated frame is a valid pose, goals are followed in order, and a goal
 //! that is never reached ends the walk instead of looping forever.
 
-mod usd;
+use crate::usd;
 use choreo::engine::walk::{follow, place_seed, WalkModel, WalkParams};
 use choreo::nav::Goal;
 use choreo::nets::walknet::WalkNetConfig;
@@ -52,7 +52,7 @@ fn tiny_checkpoint() -> std::path::PathBuf {
 
 #[test]
 fn models_without_transnet_refuse_actions_before_any_work() {
-    let out = choreo::lang::compile::compile_source("act.choreo", "walk_to shelf\ngrab at 1.4m\n".into(), None, &choreo::lang::compile::Options::default());
+    let out = crate::common::anchored(choreo::lang::compile::compile_source("act.choreo", "walk_to shelf\ngrab at 1.4m\n".into(), None, &choreo::lang::compile::Options::default()));
     let plan = out.plan.expect("the script compiles");
     let models = choreo::engine::run::Models { walk: WalkModel::untrained(WalkNetConfig::TINY).unwrap(), trans: None };
     match choreo::engine::run::run(&plan, &models, Default::default(), None) {

@@ -4,7 +4,7 @@
 //! `../shared/body/makehuman`), loaded at start-up in a few milliseconds.
 
 use crate::body::joints::JOINT_NAMES;
-use crate::data::DataError;
+use crate::files::DataError;
 use glam::Vec3;
 use std::collections::HashMap;
 use std::sync::OnceLock;

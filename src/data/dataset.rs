@@ -134,7 +134,7 @@ impl Dataset {
         if let Some(d) = path.parent() {
             let _ = std::fs::create_dir_all(d);
         }
-        std::fs::write(path, bytes).map_err(|e| DataError::new(path.display().to_string(), e.to_string()))
+        crate::files::write_atomically(path, &bytes).map_err(|e| DataError::new(path.display().to_string(), e.to_string()))
     }
 
     pub fn load(path: &Path) -> Result<Dataset, DataError> {

@@ -13,19 +13,7 @@ pub mod report;
 pub mod retarget;
 pub mod usda;
 
-/// A problem with a data file, always naming the file.
-#[derive(Debug, thiserror::Error)]
-#[error("{path}: {message}")]
-pub struct DataError {
-    pub path: String,
-    pub message: String,
-}
-
-impl DataError {
-    pub fn new(path: impl Into<String>, message: impl Into<String>) -> Self {
-        DataError { path: path.into(), message: message.into() }
-    }
-}
+pub use crate::files::DataError;
 
 /// A motion file (BVH or ASF/AMC, gzip or not) retargeted onto choreo's skeleton at 30 fps.
 pub fn load_motion(path: &std::path::Path, z_up: bool) -> Result<retarget::Retargeted, DataError> {

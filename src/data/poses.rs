@@ -9,15 +9,10 @@
 //! every tenth clip, mirror included, is validation.
 
 use super::DataError;
-use crate::body::JOINTS;
 use crate::motion::mirror::mirror;
-use glam::{Mat3, Quat, Vec3};
 use std::path::Path;
 
-/// The joints a pose is made of: SMPL 1..=21.
-pub const POSE_JOINTS: usize = 21;
-/// Numbers per pose: 21 joints × 6.
-pub const POSE_FEATURES: usize = POSE_JOINTS * 6;
+pub use crate::motion::pose::{decode_pose, encode_pose, POSE_FEATURES, POSE_JOINTS};
 pub const WALK_STRIDE: usize = 8;
 pub const OTHER_STRIDE: usize = 2;
 
@@ -37,28 +32,6 @@ pub struct Summary {
     pub minutes: f32,
     pub train_poses: usize,
     pub validation_poses: usize,
-}
-
-/// A pose's 6D encoding: for each of joints 1..=21, the first two columns of its rotation.
-pub fn encode_pose(rotations: &[Quat; JOINTS]) -> [f32; POSE_FEATURES] {
-    let mut out = [0.0; POSE_FEATURES];
-    for j in 0..POSE_JOINTS {
-        let m = Mat3::from_quat(rotations[j + 1]);
-        out[j * 6..j * 6 + 3].copy_from_slice(&m.x_axis.to_array());
-        out[j * 6 + 3..j * 6 + 6].copy_from_slice(&m.y_axis.to_array());
-    }
-    out
-}
-
-/// Back to local rotations: joints 1..=21 from the encoding, the root and the hands identity.
-pub fn decode_pose(f: &[f32]) -> [Quat; JOINTS] {
-    let mut out = [Quat::IDENTITY; JOINTS];
-    for j in 0..POSE_JOINTS {
-        let c0 = Vec3::from_slice(&f[j * 6..j * 6 + 3]);
-        let c1 = Vec3::from_slice(&f[j * 6 + 3..j * 6 + 6]);
-        out[j + 1] = crate::motion::features::orthonormalize(c0, c1);
-    }
-    out
 }
 
 fn is_walking(name: &str) -> bool {
@@ -129,7 +102,7 @@ impl PoseSet {
         if let Some(d) = path.parent() {
             let _ = std::fs::create_dir_all(d);
         }
-        crate::cli::write_atomically(path, &bytes).map_err(|e| err(e.to_string()))
+        crate::files::write_atomically(path, &bytes).map_err(|e| err(e.to_string()))
     }
 
     pub fn load(path: &Path) -> Result<PoseSet, DataError> {
@@ -152,20 +125,5 @@ impl PoseSet {
         let (_, meta) = safetensors::SafeTensors::read_metadata(&bytes).map_err(|e| DataError::new(&name, e.to_string()))?;
         let names = meta.metadata().as_ref().and_then(|m| m.get("names")).map(|s| s.lines().map(String::from).collect()).unwrap_or_default();
         Ok(PoseSet { poses, clip, validation, names })
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn a_pose_survives_its_6d_encoding() {
-        let rot: [Quat; JOINTS] = std::array::from_fn(|j| Quat::from_euler(glam::EulerRot::ZXY, j as f32 * 0.1, 0.3 - j as f32 * 0.05, 0.7));
-        let back = decode_pose(&encode_pose(&rot));
-        for j in 1..=POSE_JOINTS {
-            assert!(back[j].dot(rot[j]).abs() > 1.0 - 1e-6, "joint {j}");
-        }
-        assert_eq!(back[0], Quat::IDENTITY, "the root is not part of a pose");
     }
 }

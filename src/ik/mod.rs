@@ -12,6 +12,7 @@
 //! as far above its keypoint as it is above the floor when standing.
 
 pub mod model;
+mod solver;
 
 use crate::body::joints::JOINT_NAMES;
 use crate::body::limits::Violation;
@@ -21,7 +22,9 @@ use crate::nets::fk::{mat3_mul, Fk};
 use crate::nets::rotation::about_axis;
 use candle_core::{DType, Result, Tensor, Var, D};
 use glam::{Mat3, Quat, Vec3};
+pub use crate::anchors::Verdict;
 pub use model::Prior;
+pub use solver::AnchorSolver;
 
 #[derive(Clone, Debug)]
 pub struct Problem {
@@ -54,17 +57,6 @@ impl Default for Options {
     fn default() -> Self {
         Options { candidates: 8, iterations: 200, threshold: 0.05, latent_weight: W_LATENT, latent_floor: 0.1, learning_rate: 0.05 }
     }
-}
-
-#[derive(Clone, Debug, PartialEq)]
-pub enum Verdict {
-    Met,
-    /// A keypoint stays this far (m) from its target.
-    Missed { joint: &'static str, error: f32 },
-    /// A foot joint ends this far (m) below where it stands.
-    BelowFloor { joint: &'static str, depth: f32 },
-    /// The pose leaves the data's joint ranges.
-    Unnatural(Violation),
 }
 
 #[derive(Clone, Debug)]
@@ -166,7 +158,7 @@ pub fn solve(prior: &Prior, problem: &Problem, opts: &Options) -> Result<Solutio
         }
     }
     if let (Some(seed), true) = (&problem.seed, n > 1) {
-        let enc = Tensor::from_slice(&crate::data::poses::encode_pose(seed), (1, crate::data::poses::POSE_FEATURES), dev)?;
+        let enc = Tensor::from_slice(&crate::motion::pose::encode_pose(seed), (1, crate::motion::pose::POSE_FEATURES), dev)?;
         let mu: Vec<f32> = prior.net.encode(&enc)?.0.flatten_all()?.to_vec1()?;
         z0[latent..2 * latent].copy_from_slice(&mu);
     }

@@ -48,7 +48,12 @@ impl Prior {
 
     /// A training checkpoint, with ranges measured elsewhere.
     pub fn load(dir: &Path, ranges: JointRanges) -> Result<Prior> {
-        let state: crate::train::prior::State = serde_json::from_str(&std::fs::read_to_string(dir.join("state.json"))?).map_err(|e| candle_core::Error::Msg(e.to_string()))?;
+        /// The part of a training run's `state.json` that says what network it trains.
+        #[derive(serde::Deserialize)]
+        struct Trained {
+            config: PriorConfig,
+        }
+        let state: Trained = serde_json::from_str(&std::fs::read_to_string(dir.join("state.json"))?).map_err(|e| candle_core::Error::Msg(e.to_string()))?;
         let device = Device::Cpu;
         let mut varmap = VarMap::new();
         let net = PosePrior::new(state.config, VarBuilder::from_varmap(&varmap, DType::F32, &device))?;

@@ -3,6 +3,7 @@
 //! statement's span and compilation continues, so one run reports all of them.
 
 use super::actions::{self};
+use super::AnchorRequest;
 use super::ast::*;
 use super::diagnostic::{codes, did_you_mean, Diagnostic};
 use super::eval::SeatCache;
@@ -28,22 +29,22 @@ pub struct Options {
     /// `--up`: overrides the script and the sidecar.
     pub up: Option<UpAxis>,
     pub nav: NavConfig,
-    /// Solve each action's anchor pose (inverse kinematics). On by default; off for callers
-    /// that only want keypoints.
-    pub anchors: bool,
 }
 
 impl Default for Options {
     fn default() -> Self {
-        Options { scene: None, up: None, nav: NavConfig::default(), anchors: true }
+        Options { scene: None, up: None, nav: NavConfig::default() }
     }
 }
 
 pub struct Output {
     pub sources: Sources,
     pub diagnostics: Vec<Diagnostic>,
+    /// The plan, without anchor poses: [`crate::anchors::solve`] adds them. `None` on errors.
     pub plan: Option<Plan>,
     pub scene: Option<Scene>,
+    /// What the plan's actions ask of the anchor stage, in the order they come.
+    pub anchor_requests: Vec<AnchorRequest>,
 }
 
 impl Output {
@@ -61,13 +62,14 @@ pub fn compile_path(path: &Path, opts: &Options) -> Output {
             diagnostics: vec![Diagnostic::error(codes::FILE, format!("cannot read `{}`: {e}", path.display()))],
             plan: None,
             scene: None,
+            anchor_requests: Vec::new(),
         },
     }
 }
 
 /// Compile script text; `path` (if any) anchors relative `scene` and `use` paths.
 pub fn compile_source(name: &str, text: String, path: Option<PathBuf>, opts: &Options) -> Output {
-    let mut c = Compiler { sources: Sources::default(), diags: Vec::new(), actions: Vec::new(), aliases: Aliases::default(), anchors: opts.anchors };
+    let mut c = Compiler { sources: Sources::default(), diags: Vec::new(), actions: Vec::new(), aliases: Aliases::default(), anchor_requests: Vec::new() };
     let main = c.sources.add(Source { name: name.to_string(), path: path.clone(), text: text.clone() });
     for (n, t) in stdlib::FILES {
         let id = c.sources.add(Source { name: n.to_string(), path: None, text: t.to_string() });
@@ -157,13 +159,13 @@ pub(super) struct Compiler {
     pub(super) diags: Vec<Diagnostic>,
     pub(super) actions: Vec<ActionDef>,
     pub(super) aliases: Aliases,
-    pub(super) anchors: bool,
+    pub(super) anchor_requests: Vec<AnchorRequest>,
 }
 
 impl Compiler {
     fn finish(self, plan: Option<Plan>, scene: Option<Scene>) -> Output {
         let errors = self.diags.iter().any(|d| d.is_error());
-        Output { sources: self.sources, diagnostics: self.diags, plan: if errors { None } else { plan }, scene }
+        Output { sources: self.sources, diagnostics: self.diags, plan: if errors { None } else { plan }, scene, anchor_requests: self.anchor_requests }
     }
 
     /// A library file (stdlib or `use`d): only definitions and further `use`s.

@@ -2,7 +2,7 @@
 //! diagnostics (ariadne) for everything that can go wrong on the way.
 
 pub mod actions;
-mod anchors;
+mod anchor_request;
 pub mod ast;
 mod body;
 pub mod checks;
@@ -11,10 +11,12 @@ pub mod diagnostic;
 pub mod eval;
 pub mod names;
 pub mod parse;
+mod report;
 mod run;
 pub mod source;
 pub mod stdlib;
 pub mod value;
 
+pub use anchor_request::AnchorRequest;
 pub use compile::{compile_path, compile_source, Options, Output};
 pub use diagnostic::{codes, Diagnostic, Severity};

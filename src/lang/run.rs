@@ -43,8 +43,8 @@ pub(super) struct Run<'c, 's> {
     start: Option<plan::Start>,
     start_facing_given: bool,
     steps: Vec<plan::Step>,
-    /// Actions whose anchor poses are solved when the script has run.
-    anchors: Vec<super::anchors::Pending>,
+    /// What each action asks of the anchor stage.
+    anchors: Vec<super::AnchorRequest>,
     body: Dimensions,
 }
 
@@ -130,9 +130,7 @@ impl<'c, 's> Run<'c, 's> {
 
     pub(super) fn finish(mut self) -> Option<Plan> {
         self.state();
-        let pending = std::mem::take(&mut self.anchors);
-        let failed = super::anchors::resolve(pending, &mut self.steps);
-        self.c.diags.extend(failed);
+        self.c.anchor_requests = std::mem::take(&mut self.anchors);
         let mut start = self.start.clone().unwrap();
         if !self.start_facing_given
             && let Some(plan::Step::Walk(w)) = self.steps.iter().find(|s| matches!(s, plan::Step::Walk(_)))
@@ -580,9 +578,7 @@ impl<'c, 's> Run<'c, 's> {
         let st = self.state.as_mut().unwrap();
         st.pos = here;
         st.facing = frame.forward;
-        if self.c.anchors {
-            self.anchors.push(super::anchors::request(self.steps.len(), &action, &keypoints, here, frame.forward, self.scene.floor_height, span));
-        }
+        self.anchors.push(super::AnchorRequest::new(self.steps.len(), &action, &keypoints, here, frame.forward, self.scene.floor_height, span));
         self.steps.push(plan::Step::Act(plan::Act {
             line,
             action,

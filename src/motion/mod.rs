@@ -5,6 +5,7 @@
 pub mod canonical;
 pub mod features;
 pub mod mirror;
+pub mod pose;
 
 use crate::body::{Skeleton, WorldPose, JOINTS};
 use glam::{Quat, Vec3};

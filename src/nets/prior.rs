@@ -5,7 +5,7 @@
 //! poses like the data's.
 
 use super::rotation::matrices_from_6d;
-use crate::data::poses::{POSE_FEATURES, POSE_JOINTS};
+use crate::motion::pose::{POSE_FEATURES, POSE_JOINTS};
 use candle_core::{Module, Result, Tensor};
 use candle_nn::{linear, Linear, VarBuilder};
 use serde::{Deserialize, Serialize};

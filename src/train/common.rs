@@ -11,10 +11,7 @@ use std::path::Path;
 pub use crate::nets::seeded::Rng;
 
 fn replace(dir: &Path, name: &str, write: impl FnOnce(&Path) -> Result<()>) -> Result<()> {
-    let tmp = dir.join(format!("{name}.tmp"));
-    write(&tmp)?;
-    std::fs::rename(&tmp, dir.join(name))?;
-    Ok(())
+    crate::files::replace_with(&dir.join(name), write)
 }
 
 /// Weights (`model.safetensors`), Adam moments (`adam.safetensors`), normalization statistics

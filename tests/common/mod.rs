@@ -11,11 +11,17 @@ pub use choreo::plan::Plan as PlanT;
 use choreo::scene::Scene;
 
 pub fn compile(script: &str) -> Output {
-    lang::compile_source("test.choreo", script.to_string(), None, &lang::Options::default())
+    anchored(lang::compile_source("test.choreo", script.to_string(), None, &lang::Options::default()))
 }
 
 pub fn compile_at(path: &std::path::Path) -> Output {
-    lang::compile_path(path, &lang::Options::default())
+    anchored(lang::compile_path(path, &lang::Options::default()))
+}
+
+/// `out` with its anchor poses solved by the shipped prior, as `choreo check` does.
+pub fn anchored(mut out: Output) -> Output {
+    choreo::anchors::solve(&mut out, choreo::ik::AnchorSolver::shipped().expect("the shipped prior loads"));
+    out
 }
 
 /// Compile and insist on a plan, printing the diagnostics if there is none.

@@ -1,6 +1,8 @@
-//! `choreo run`, once the plan is compiled: the engine, then the file.
+//! `choreo run SCRIPT`: compile, solve the anchors, run the engine, write the file.
 
-use super::write_atomically;
+use super::{compile, exit, report};
+use crate::cli::args::{EngineArgs, ScriptArgs, Weights};
+use crate::files::write_atomically;
 use crate::body::mesh::BodyMesh;
 use crate::engine::run::run_reporting;
 use crate::engine::run::{EngineParams, Models};
@@ -9,28 +11,55 @@ use crate::engine::walk::WalkModel;
 use crate::export::{self, Take};
 use crate::plan::Plan;
 use crate::scene::Scene;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 /// Checkpoint folders' WalkNet and TransNet where given, else the shipped ones.
-pub fn load_model(weights: Option<&Path>, transnet: Option<&Path>) -> Result<Models, String> {
-    let walk = match weights {
+pub fn load_model(weights: &Weights) -> Result<Models, String> {
+    let walk = match weights.walknet.as_deref() {
         Some(dir) => WalkModel::load(dir).map_err(|e| format!("WalkNet weights in `{}`: {e}", dir.display()))?,
         None => WalkModel::shipped().map_err(|e| format!("the shipped WalkNet: {e}"))?,
     };
-    let trans = match transnet {
+    let trans = match weights.transnet.as_deref() {
         Some(dir) => Some(TransModel::load(dir).map_err(|e| format!("TransNet weights in `{}`: {e}", dir.display()))?),
         None => Some(TransModel::shipped().map_err(|e| format!("the shipped TransNet: {e}"))?),
     };
     Ok(Models { walk, trans })
 }
 
-pub fn run(plan: &Plan, (weights, transnet): (Option<&Path>, Option<&Path>), output: &Path, scene: Option<&Scene>, params: EngineParams) -> ExitCode {
+#[derive(clap::Args)]
+pub struct Args {
+    #[command(flatten)]
+    pub script: ScriptArgs,
+    /// Output file; its extension picks the format. Default: <script>.usda.
+    #[arg(short, long)]
+    pub output: Option<PathBuf>,
+    /// Random seed; overrides the script's `seed`.
+    #[arg(long)]
+    pub seed: Option<u64>,
+    #[command(flatten)]
+    pub weights: Weights,
+    #[command(flatten)]
+    pub engine: EngineArgs,
+}
+
+pub fn run(a: Args) -> ExitCode {
+    let out = compile(&a.script, true);
+    report(&out, a.script.format);
+    let Some(plan) = &out.plan else { return exit(&out) };
+    let output = a.output.unwrap_or_else(|| a.script.script.with_extension("usda"));
+    let seed = a.seed.unwrap_or(plan.seed);
+    eprintln!("compiled: {} (seed {seed})", plan.summary());
+    perform(plan, &a.weights, &output, out.scene.as_ref(), a.engine.params())
+}
+
+/// The engine on a compiled plan, then the file.
+fn perform(plan: &Plan, weights: &Weights, output: &Path, scene: Option<&Scene>, params: EngineParams) -> ExitCode {
     if !export::writable(output) {
         eprintln!("error: `{}`: choreo writes .usda, .bvh, .npz and .html", output.display());
         return ExitCode::from(1);
     }
-    let model = match load_model(weights, transnet) {
+    let model = match load_model(weights) {
         Ok(m) => m,
         Err(e) => {
             eprintln!("error: {e}");
@@ -46,7 +75,7 @@ pub fn run(plan: &Plan, (weights, transnet): (Option<&Path>, Option<&Path>), out
         bar.set_position(i as u64);
         bar.set_message(match plan.steps.get(i) {
             Some(step) => format!("line {}: {}", step.line(), step.describe()),
-            None if i == n => "smoothing, foot contacts, arm clearance".to_string(),
+            None if i == n => "smoothing, sidestep, foot contacts, arm clearance".to_string(),
             None => String::new(),
         });
     });

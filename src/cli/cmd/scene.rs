@@ -2,10 +2,26 @@
 
 use crate::nav::{Grid, NavConfig};
 use crate::scene::{self, surfaces, Scene, UpAxis};
-use std::path::Path;
+use crate::cli::args::Up;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-pub fn run(path: Option<&Path>, up: Option<UpAxis>, map: bool) -> ExitCode {
+#[derive(clap::Args)]
+pub struct Args {
+    /// Scene OBJ file. Default: the embedded small house.
+    pub scene: Option<PathBuf>,
+    #[arg(long, value_enum)]
+    pub up: Option<Up>,
+    /// Also draw the walkable floor as a text map.
+    #[arg(long)]
+    pub map: bool,
+}
+
+pub fn run(a: Args) -> ExitCode {
+    list(a.scene.as_deref(), a.up.map(Into::into), a.map)
+}
+
+fn list(path: Option<&Path>, up: Option<UpAxis>, map: bool) -> ExitCode {
     let loaded = match path {
         Some(p) => scene::load::load_path(p, up),
         None => scene::embedded::small_house(up),

@@ -3,11 +3,42 @@
 //! `choreo eval SCRIPT` runs the script and measures the motion against its own plan: the
 //! deviation from the planned paths, and how far each walk ends from where it was sent.
 
+use super::{compile, exit, report};
+use crate::cli::args::{EngineArgs, Format, ScriptArgs, Up, Weights};
 use crate::scene::UpAxis;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-pub fn run(file: &Path, scene: Option<&Path>, up: Option<UpAxis>, json: bool) -> ExitCode {
+#[derive(clap::Args)]
+pub struct Args {
+    /// A motion file (.usda that choreo wrote, .bvh, .amc, .npz), or a script (.choreo): the
+    /// script is run, and measured against its plan and scene.
+    pub file: PathBuf,
+    /// For scripts: network weights other than the shipped ones.
+    #[command(flatten)]
+    pub weights: Weights,
+    #[command(flatten)]
+    pub engine: EngineArgs,
+    #[arg(long)]
+    pub scene: Option<PathBuf>,
+    #[arg(long, value_enum)]
+    pub up: Option<Up>,
+    #[arg(long, value_enum, default_value = "human")]
+    pub format: Format,
+}
+
+pub fn run(a: Args) -> ExitCode {
+    if a.file.extension().is_some_and(|e| e == "choreo") {
+        let script = ScriptArgs { script: a.file, scene: a.scene, up: a.up, format: a.format };
+        let out = compile(&script, true);
+        report(&out, Format::Human);
+        let (Some(plan), Some(scene)) = (&out.plan, &out.scene) else { return exit(&out) };
+        return self::script(plan, scene, &a.weights, a.engine.params(), a.format == Format::Json);
+    }
+    file(&a.file, a.scene.as_deref(), a.up.map(Into::into), a.format == Format::Json)
+}
+
+fn file(file: &Path, scene: Option<&Path>, up: Option<UpAxis>, json: bool) -> ExitCode {
     let motion = if file.extension().is_some_and(|e| e == "usda") {
         crate::data::usda::load(file)
     } else {
@@ -57,8 +88,8 @@ struct WalkEnd {
     seconds: f32,
 }
 
-pub fn script(plan: &crate::plan::Plan, scene: &crate::scene::Scene, (weights, transnet): (Option<&Path>, Option<&Path>), params: crate::engine::run::EngineParams, json: bool) -> ExitCode {
-    let model = match super::run_cli::load_model(weights, transnet) {
+fn script(plan: &crate::plan::Plan, scene: &crate::scene::Scene, weights: &Weights, params: crate::engine::run::EngineParams, json: bool) -> ExitCode {
+    let model = match super::run::load_model(weights) {
         Ok(m) => m,
         Err(e) => {
             eprintln!("error: {e}");

@@ -1,13 +1,28 @@
 //! `choreo convert CLIP -o OUT`: one motion clip, retargeted, written in the format the output's
 //! extension names.
 
-use super::write_atomically;
+use crate::cli::args::Up;
+use crate::files::write_atomically;
 use crate::body::mesh::BodyMesh;
 use crate::export::{self, Take};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-pub fn run(clip: &Path, output: &Path, z_up: bool) -> ExitCode {
+#[derive(clap::Args)]
+pub struct Args {
+    pub clip: PathBuf,
+    #[arg(short, long)]
+    pub output: PathBuf,
+    /// The clip is Z-up.
+    #[arg(long, value_enum, default_value = "y")]
+    pub up: Up,
+}
+
+pub fn run(a: Args) -> ExitCode {
+    convert(&a.clip, &a.output, matches!(a.up, Up::Z))
+}
+
+fn convert(clip: &Path, output: &Path, z_up: bool) -> ExitCode {
     if !export::writable(output) {
         eprintln!("error: `{}`: choreo writes .usda, .bvh, .npz and .html", output.display());
         return ExitCode::from(1);

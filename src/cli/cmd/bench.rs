@@ -2,20 +2,49 @@
 //! to the FLOP count of one WalkNet call: the engine's whole walk (network, smoothing, foot
 //! contacts). The shipped weights by default; `--size` times random weights of a size.
 
+use crate::cli::args::Size;
 use crate::engine::walk::{follow, place_seed, WalkModel};
 use crate::nav::Goal;
 use crate::nets::walknet::WalkNetConfig;
 use glam::Vec3;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-pub fn walknet(checkpoint: Option<&Path>, size: Option<&str>, seconds: f32) -> ExitCode {
+#[derive(clap::Subcommand)]
+pub enum Command {
+    /// Inverse kinematics: time to solve one anchor pose.
+    Ik {
+        /// Solves of each of the four anchors.
+        #[arg(long, default_value_t = 5)]
+        runs: usize,
+    },
+    /// WalkNet: time per generated frame and real-time factor of a walk.
+    Walknet {
+        /// A training checkpoint folder (default: the shipped weights).
+        #[arg(long)]
+        checkpoint: Option<PathBuf>,
+        /// Random weights of a size instead.
+        #[arg(long, value_enum)]
+        size: Option<Size>,
+        #[arg(long, default_value_t = 60.0)]
+        seconds: f32,
+    },
+}
+
+pub fn run(c: Command) -> ExitCode {
+    match c {
+        Command::Ik { runs } => ik(runs),
+        Command::Walknet { checkpoint, size, seconds } => walknet(checkpoint.as_deref(), size, seconds),
+    }
+}
+
+fn walknet(checkpoint: Option<&Path>, size: Option<Size>, seconds: f32) -> ExitCode {
     let model = match (checkpoint, size) {
         (Some(dir), _) => WalkModel::load(dir),
         (None, Some(size)) => WalkModel::untrained(match size {
-            "tiny" => WalkNetConfig::TINY,
-            "paper" => WalkNetConfig::PAPER,
-            _ => WalkNetConfig::SMALL,
+            Size::Tiny => WalkNetConfig::TINY,
+            Size::Paper => WalkNetConfig::PAPER,
+            Size::Small => WalkNetConfig::SMALL,
         }),
         (None, None) => WalkModel::shipped(),
     };
@@ -61,7 +90,7 @@ pub fn walknet(checkpoint: Option<&Path>, size: Option<&str>, seconds: f32) -> E
 /// `choreo bench ik`: the time to solve one anchor pose, median over `runs` solves of each of
 /// four stdlib anchors on the embedded house (grab at 1.0 m and 1.8 m, sit on the couch, lean on
 /// the kitchen table), with the shipped prior.
-pub fn ik(runs: usize) -> ExitCode {
+fn ik(runs: usize) -> ExitCode {
     use crate::body::joints::joint_index;
     let prior = match crate::ik::Prior::shipped() {
         Ok(p) => p,
@@ -70,7 +99,7 @@ pub fn ik(runs: usize) -> ExitCode {
             return ExitCode::from(1);
         }
     };
-    let opts = crate::lang::compile::Options { anchors: false, ..Default::default() };
+    let opts = crate::lang::compile::Options::default();
     let mut problems = Vec::new();
     for script in ["walk_to wardrobe\ngrab at 1.0m", "walk_to wardrobe\ngrab at 1.8m", "sit on couch", "lean on kitchen_table"] {
         let out = crate::lang::compile::compile_source("bench.choreo", script.into(), None, &opts);
