@@ -3,7 +3,7 @@
 //! share, `usd` the usd-core validation.
 
 mod common;
-#[path = "../examples/common/room.rs"]
+#[path = "common/room.rs"]
 mod room;
 mod usd;
 

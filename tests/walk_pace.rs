@@ -91,7 +91,7 @@ fn smoothed_straight_walk() -> Motion {
     let model = WalkModel::shipped().unwrap();
     let seed = place_seed(&seed_walk(), Vec3::ZERO, Vec3::Z);
     let (m, _) = follow(&model, &seed, &straight(12), WalkParams::default()).unwrap();
-    choreo::engine::smooth::smooth(&m, choreo::engine::run::DEFAULT_SMOOTHING)
+    choreo::engine::smooth::smooth(&m, choreo::engine::passes::DEFAULT_SMOOTHING)
 }
 
 #[test]

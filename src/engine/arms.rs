@@ -3,7 +3,7 @@
 //!
 //! WalkNet swings the arms as the data's walkers did, in open space. The joint farthest
 //! across the heading is 0.30 m out in half of the data's walking frames and 0.36 m in one
-//! in ten (`examples/body_extent.rs`), while a path keeps only the shoulders' 0.22 m from
+//! in ten (`lab/src/bin/body_extent.rs`), while a path keeps only the shoulders' 0.22 m from
 //! geometry. In a narrow passage, or at a walk's end beside a wall, a hand then swings into
 //! it: all 9 such frames over 112 measured walks were a hand or a wrist. A person there keeps
 //! the arms in; this pass does that, and touches nothing else.
@@ -24,7 +24,8 @@ use super::obstacle::{ease_corrections, point_clear};
 use crate::nav::Grid;
 use glam::{Quat, Vec3};
 
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, serde::Serialize, serde::Deserialize, PartialEq)]
+#[serde(default, deny_unknown_fields)]
 pub struct ArmClearance {
     /// Room (metres) kept around each tested point of the arm: the flesh round the joint.
     pub margin: f32,

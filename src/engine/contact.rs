@@ -20,7 +20,8 @@ use crate::body::{Skeleton, JOINTS};
 use crate::motion::Motion;
 use glam::{Quat, Vec3};
 
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, serde::Serialize, serde::Deserialize, PartialEq)]
+#[serde(default, deny_unknown_fields)]
 pub struct FootLock {
     /// Toe-tip height above the floor (metres) below which a foot may be planted.
     pub height: f32,

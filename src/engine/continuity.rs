@@ -46,7 +46,7 @@ fn apply(frame: (&mut Vec3, &mut [Quat; JOINTS]), by: &(Vec3, [Quat; JOINTS]), w
 }
 
 /// Frames over which each correction fades out. Measured on the transitions cache's held-out
-/// windows with the shipped weights (`examples/probe_transnet.rs`), in mean joint error against
+/// windows with the shipped weights (`lab/src/bin/probe_transnet.rs`), in mean joint error against
 /// the truth: 8.99 cm fading across all 59 frames, 7.85 over 30, 7.54 over 15, 7.63 over 8;
 /// the network's frames unjoined, 8.04. Over 15 frames the joins stay as smooth (largest jump
 /// at a join 0.49–1.05× the neighbouring phases' fastest joint, against 0.49–1.07 over 59).
@@ -141,7 +141,7 @@ mod tests {
     #[test]
     fn a_gap_at_either_end_is_closed_at_constant_velocity() {
         // Before: moving +0.1 m/frame along X, ending at x = 0. The infilled frames jump 0.5 m
-        // ahead and stop 0.3 m short of a target at x = 2.
+        // ahead and halt 0.3 m short of a target at x = 2.
         let before = motion(&[still(Vec3::new(-0.1, 1.0, 0.0), 0.0), still(Vec3::new(0.0, 1.0, 0.0), 0.0)]);
         let mut infilled = motion(&(0..10).map(|i| still(Vec3::new(0.6 + 0.1 * i as f32, 1.0, 0.0), 0.0)).collect::<Vec<_>>());
         let target = still(Vec3::new(2.0, 1.0, 0.0), 0.0);

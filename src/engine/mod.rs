@@ -3,10 +3,12 @@
 //! distance ahead along the path (`pursuit`), its end bent onto the last goal (`arrival`); transitions into
 //! and out of anchor poses with TransNet (`transition`, §3.6); the chaining of walks,
 //! transitions and holds (`run`, §3.7); the joins of infilled frames to the frames on either
-//! side (`continuity`); and the passes over the generated frames (`smooth`,
-//! `sidestep`, `contact` with `swing`, `arms`; `obstacle` holds what the clearance passes share).
+//! side (`continuity`); and the passes over the generated frames, one pipeline (`passes`:
+//! `smooth`, `sidestep`, `contact` with `swing`, `arms`; `obstacle` holds what the clearance
+//! passes share).
 
 pub mod run;
+pub mod passes;
 pub mod walk;
 pub mod pursuit;
 pub mod arrival;

@@ -5,9 +5,7 @@
 //! follows at the same place, or into a standing pose before a wait and at the end. Models
 //! without TransNet refuse a plan with actions or waits before any work, not fake it.
 
-use super::arms::{clear_arms, ArmClearance};
-use super::sidestep::{sidestep, Sidestep};
-use super::contact::{lock_feet_holding, FootLock};
+use super::passes::{self, Passes};
 use super::transition::TransModel;
 use super::walk::{follow, place_seed, seed_walk, WalkModel, WalkParams};
 use crate::motion::Motion;
@@ -75,28 +73,27 @@ pub struct Segment {
     pub frames: std::ops::Range<usize>,
 }
 
-/// How the engine runs: the walking parameters, then the passes over the generated frames:
-/// temporal smoothing, the sidestep pass (`None`, or no scene geometry given: the body where
-/// the network put it), the foot contact pass (`None`: feet as the network put them) and the
-/// arm clearance pass (`None`, or no scene geometry given: arms as the network swung them).
-#[derive(Clone, Copy, Debug)]
+/// How the engine runs: how WalkNet is aimed and corrected as it walks (`walk`), then the
+/// passes over the generated frames (`passes`, [`passes::apply`]). Every field has its default,
+/// so an `--engine` file names only what it changes.
+#[derive(Clone, Copy, Debug, Default, serde::Serialize, serde::Deserialize, PartialEq)]
+#[serde(default, deny_unknown_fields)]
 pub struct EngineParams {
     pub walk: WalkParams,
-    /// σ, in frames, of the Gaussian that smooths the generated motion (`smooth`); 0: none.
-    pub smoothing: f32,
-    pub sidestep: Option<Sidestep>,
-    pub foot_lock: Option<FootLock>,
-    pub arm_clearance: Option<ArmClearance>,
+    pub passes: Passes,
 }
 
-impl Default for EngineParams {
-    fn default() -> Self {
-        EngineParams { walk: WalkParams::default(), smoothing: DEFAULT_SMOOTHING, sidestep: Some(Sidestep::default()), foot_lock: Some(FootLock::default()), arm_clearance: Some(ArmClearance::default()) }
+impl EngineParams {
+    /// Read an `--engine` file: RON, e.g. `(passes: (sidestep: None), walk: (lookahead: 1.2))`.
+    pub fn load(path: &std::path::Path) -> Result<EngineParams, String> {
+        let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        ron::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))
+    }
+
+    pub fn to_ron(&self) -> String {
+        ron::ser::to_string_pretty(self, ron::ser::PrettyConfig::default()).unwrap_or_default()
     }
 }
-
-/// σ of the smoothing, in frames (tuned with `examples/walk_metrics.rs`).
-pub const DEFAULT_SMOOTHING: f32 = 1.5;
 
 /// The networks a plan runs on.
 pub struct Models {
@@ -224,7 +221,7 @@ fn standing_pose_at(at: Vec3, facing: Vec3, floor: f32) -> Result<Pose, EngineEr
 /// this goes through as many standing poses as it takes. TransNet makes a big turn early and
 /// fast (from a standing hold, 37–62° in a frame when it turned 160° in one transition); a
 /// quarter turn at a time, every turn on the spot of the scripts in `scripts/` stays within
-/// 4° a frame (`ALL=1 cargo run --release --example probe_turns -- SCRIPT`). Transitions into
+/// 4° a frame (`ALL=1 cargo run --release -p choreo-lab --bin probe_turns -- SCRIPT`). Transitions into
 /// an action that faces back the way the body came still turn fast (up to 33° a frame); a turn
 /// on the spot before them made the body sink 8 cm below the seat as it sat down.
 const TURN_PER_POSE: f32 = std::f32::consts::FRAC_PI_2;
@@ -429,31 +426,15 @@ pub fn run_reporting(plan: &Plan, models: &Models, params: EngineParams, obstacl
         }
     }
     progress(plan.steps.len(), plan.steps.len());
-    // Smoothed with the seed in front, so that the first frames have their past. A hold is the
-    // anchor pose itself, with no network noise to smooth: it keeps its frames exactly, and the
-    // transitions on either side are smoothed towards it.
-    let mut smoothed = super::smooth::smooth(&all, params.smoothing);
+    let lead_in = Motion { fps: all.fps, root: all.root[..k].to_vec(), rotations: all.rotations[..k].to_vec() };
+    let generated = Motion { fps: all.fps, root: all.root[k..].to_vec(), rotations: all.rotations[k..].to_vec() };
+    let mut held = vec![false; generated.len()];
     for ph in phases.iter().filter(|ph| ph.kind == PhaseKind::Hold) {
-        let frames = ph.frames.start + k..ph.frames.end + k;
-        smoothed.root[frames.clone()].copy_from_slice(&all.root[frames.clone()]);
-        smoothed.rotations[frames.clone()].copy_from_slice(&all.rotations[frames]);
+        held[ph.frames.clone()].iter_mut().for_each(|h| *h = true);
     }
-    let all = smoothed;
-    let mut motion = Motion { fps: all.fps, root: all.root[k..].to_vec(), rotations: all.rotations[k..].to_vec() };
-    let engine_placed = engine_placed(&phases, motion.len());
-    if let (Some(pass), Some(grid)) = (params.sidestep, obstacles) {
-        motion = sidestep(&motion, grid, pass, &engine_placed).0;
-    }
-    if let Some(lock) = params.foot_lock {
-        let mut held = vec![false; motion.len()];
-        for ph in phases.iter().filter(|ph| ph.kind == PhaseKind::Hold) {
-            held[ph.frames.clone()].iter_mut().for_each(|h| *h = true);
-        }
-        motion = lock_feet_holding(&motion, plan.scene.floor_height, lock, &held);
-    }
-    if let (Some(pass), Some(grid)) = (params.arm_clearance, obstacles) {
-        motion = clear_arms(&motion, grid, pass, &engine_placed).0;
-    }
+    let engine_placed = engine_placed(&phases, generated.len());
+    let cx = passes::Context { lead_in: &lead_in, floor: plan.scene.floor_height, obstacles, held: &held, engine_placed: &engine_placed };
+    let motion = passes::apply(generated, &cx, &params.passes);
     Ok(Performance { motion, segments, phases })
 }
 

@@ -3,7 +3,7 @@
 //!
 //! A path keeps the body's 0.22 m of radius clear of geometry, but WalkNet's pelvis does not
 //! stay on it exactly: its raw frames jitter sideways by ±1–9 m/s, and now and then the jitter
-//! adds up. On seed 123's hall path 4 (`examples/walk_metrics.rs`) the pelvis slid 0.4 m
+//! adds up. On seed 123's hall path 4 (`lab/src/bin/walk_metrics.rs`) the pelvis slid 0.4 m
 //! sideways over ten frames at a corner, and a knee went into a table. A person there would
 //! pass the table, not walk into it; this pass moves the root aside by the least horizontal
 //! shift that clears every joint of the body but the arms (those turn in: `arms`), and
@@ -30,7 +30,8 @@ use crate::nav::Grid;
 use super::obstacle::point_clear;
 use glam::Vec3;
 
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, serde::Serialize, serde::Deserialize, PartialEq)]
+#[serde(default, deny_unknown_fields)]
 pub struct Sidestep {
     /// Room (metres) kept around each tested joint: the flesh round it.
     pub margin: f32,
@@ -50,7 +51,7 @@ impl Default for Sidestep {
 const STEP: f32 = 0.01;
 
 /// The fastest the offset may change, in `STEP`s a frame (3: 0.9 m/s; real walking moves the
-/// pelvis across its heading at up to 0.98 m/s, `examples/body_extent.rs`). The cost of
+/// pelvis across its heading at up to 0.98 m/s, `lab/src/bin/body_extent.rs`). The cost of
 /// change (`MOVE_COST`) keeps it to a step a frame, 0.3 m/s, where that is enough.
 const MAX_STEPS_PER_FRAME: usize = 3;
 

@@ -1,7 +1,7 @@
 //! Swinging feet lifted clear of the floor. Real feet that move leave the floor at once: over
 //! 10 cm a frame only 3 % of the 175 retargeted Bandai walking clips' frames have the toe tip
 //! within 2.5 cm of the floor, against 53 % of WalkNet's, whose swinging toes skim the floor
-//! and pass up to 3 cm through it (`examples/probe_toe_clearance.rs`). The skimming is most of
+//! and pass up to 3 cm through it (`lab/src/bin/probe_toe_clearance.rs`). The skimming is most of
 //! WalkNet's foot skate: on the 200 m loops 0.90 of its 0.97 cm/frame comes from toes faster
 //! than a contact (`walk_metrics PROFILE=1`). Outside its contacts, the contact pass lifts a
 //! foot to the height real feet have at its speed, by the toe tip and by the toe joint.
@@ -11,7 +11,7 @@ use glam::Vec3;
 /// The least height (metres) over the floor of a moving toe tip, by its horizontal speed
 /// (m/s), linear between the points: the 10th percentile of the toe tip's height at that
 /// speed over the Bandai walking clips (the floor at each clip's 5th-percentile toe height;
-/// `examples/probe_toe_clearance.rs`).
+/// `lab/src/bin/probe_toe_clearance.rs`).
 pub const TOE_TIP: [(f32, f32); 6] = [(0.45, 0.0), (0.75, 0.010), (1.05, 0.016), (1.5, 0.024), (2.4, 0.024), (3.6, 0.030)];
 
 /// The same for the toe joint, over its height with the foot planted (`JOINT=1` in the same

@@ -18,7 +18,8 @@ use candle_core::{DType, Device, Result, Tensor};
 use candle_nn::{VarBuilder, VarMap};
 use std::path::Path;
 
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, serde::Serialize, serde::Deserialize, PartialEq)]
+#[serde(default, deny_unknown_fields)]
 pub struct WalkParams {
     /// Distance (horizontal, metres) at which the next goal takes over.
     pub switch_radius: f32,
@@ -48,7 +49,7 @@ pub struct WalkParams {
     /// to a skid: its heading turns while its pelvis slides on the old way, 0.4–0.6 m off the
     /// path and into a table or through a door's jamb (`walk_metrics` seeds 123 and 89). Real
     /// walking never moves the pelvis across its heading faster than 0.98 m/s over the 175
-    /// Bandai walking clips (`examples/body_extent.rs`). "Across" is taken on the mean of the
+    /// Bandai walking clips (`lab/src/bin/body_extent.rs`). "Across" is taken on the mean of the
     /// two frames' headings: on the new frame's alone, a fast turn counted the old way's
     /// forward motion as sideways and held it back (one 200 m loop of 24 stalled at a corner).
     pub max_sideways: f32,
@@ -69,7 +70,7 @@ const SEED: &[u8] = include_bytes!("../../assets/motion/seed_walk.npz");
 /// every walk starts from, and what a stalled walk reads again (`WalkParams::pace_floor`).
 pub fn seed_walk() -> Motion {
     static WALK: std::sync::OnceLock<Motion> = std::sync::OnceLock::new();
-    WALK.get_or_init(|| crate::data::amass::from_bytes("assets/motion/seed_walk.npz", SEED, false).expect("assets/motion/seed_walk.npz is built by `cargo run --example make_seed`")).clone()
+    WALK.get_or_init(|| crate::data::amass::from_bytes("assets/motion/seed_walk.npz", SEED, false).expect("assets/motion/seed_walk.npz is built by `cargo run --release -p choreo-lab --bin make_seed`")).clone()
 }
 
 const SHIPPED_WEIGHTS: &[u8] = include_bytes!("../../assets/models/walknet.safetensors");

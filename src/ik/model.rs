@@ -12,7 +12,7 @@ const SHIPPED_WEIGHTS: &[u8] = include_bytes!("../../assets/models/prior.safeten
 const SHIPPED_CARD: &str = include_str!("../../assets/models/prior.ron");
 
 /// What the shipped weights are: `assets/models/prior.ron` (metrics measured by `cargo run
-/// --release --example prior_metrics` and `ik_metrics`).
+/// --release -p choreo-lab --bin prior_metrics` and `ik_metrics`).
 pub type PriorCard = crate::nets::card::Card<PriorConfig>;
 
 impl PriorCard {

@@ -20,7 +20,7 @@ pub struct NavConfig {
     /// The clearance a walk's two ends get where a few centimetres of moving buys it
     /// ([`crate::nav::search::standing_spot`]): the shoulders keep `body_radius`, but the hands
     /// hang and swing past them. Over the Bandai walking clips the joint farthest across the
-    /// heading is 0.30 m out in half the frames (`examples/body_extent.rs`); walks started or
+    /// heading is 0.30 m out in half the frames (`lab/src/bin/body_extent.rs`); walks started or
     /// ended in the tightest free cells (0.22–0.28 m) put a hand or an ankle into the wall
     /// beside them. Passages keep `body_radius`: raising it closes doors of the small house.
     pub standing_clearance: f32,

@@ -3,7 +3,7 @@
 //!
 //! The feature loss judges rotations joint by joint, so small errors in the hip, knee and ankle
 //! add up at the toe: the raw network's toes slide while the data's are planted, and skim the
-//! floor while they swing (stop 11: toe-tip skate 2.1 cm/frame raw against the data's 0.07). So
+//! floor while they swing (toe-tip skate 2.1 cm/frame raw against the data's 0.07). So
 //! the predicted frames go through forward kinematics and two terms judge the four foot joints
 //! (ankles, toes) in metres:
 //!

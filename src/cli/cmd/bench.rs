@@ -72,8 +72,8 @@ fn walknet(checkpoint: Option<&Path>, size: Option<Size>, seconds: f32) -> ExitC
             }
         };
         let net = t.elapsed().as_secs_f64();
-        let smoothed = crate::engine::smooth::smooth(&m, params.smoothing);
-        let _ = params.foot_lock.map(|lock| crate::engine::contact::lock_feet(&smoothed, 0.0, lock));
+        let cx = crate::engine::passes::Context { lead_in: &seed, floor: 0.0, obstacles: None, held: &[], engine_placed: &[] };
+        let _ = crate::engine::passes::apply(m.clone(), &cx, &params.passes);
         runs.push((t.elapsed().as_secs_f64(), net, m.len()));
     }
     runs.sort_by(|a, b| a.0.total_cmp(&b.0));

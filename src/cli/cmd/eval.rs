@@ -29,11 +29,15 @@ pub struct Args {
 
 pub fn run(a: Args) -> ExitCode {
     if a.file.extension().is_some_and(|e| e == "choreo") {
+        let params = match a.engine.params() {
+            Ok(p) => p,
+            Err(e) => return super::fail(e),
+        };
         let script = ScriptArgs { script: a.file, scene: a.scene, up: a.up, format: a.format };
         let out = compile(&script, true);
         report(&out, Format::Human);
         let (Some(plan), Some(scene)) = (&out.plan, &out.scene) else { return exit(&out) };
-        return self::script(plan, scene, &a.weights, a.engine.params(), a.format == Format::Json);
+        return self::script(plan, scene, &a.weights, params, a.format == Format::Json);
     }
     file(&a.file, a.scene.as_deref(), a.up.map(Into::into), a.format == Format::Json)
 }

@@ -44,13 +44,17 @@ pub struct Args {
 }
 
 pub fn run(a: Args) -> ExitCode {
+    let params = match a.engine.params() {
+        Ok(p) => p,
+        Err(e) => return super::fail(e),
+    };
     let out = compile(&a.script, true);
     report(&out, a.script.format);
     let Some(plan) = &out.plan else { return exit(&out) };
     let output = a.output.unwrap_or_else(|| a.script.script.with_extension("usda"));
     let seed = a.seed.unwrap_or(plan.seed);
     eprintln!("compiled: {} (seed {seed})", plan.summary());
-    perform(plan, &a.weights, &output, out.scene.as_ref(), a.engine.params())
+    perform(plan, &a.weights, &output, out.scene.as_ref(), params)
 }
 
 /// The engine on a compiled plan, then the file.

@@ -1,7 +1,7 @@
 //! Where WalkNet's teacher-forced forecast puts the feet (developer probe): per forecast
 //! frame, how far the data's planted foot joints step in the prediction, the foot joints' and
 //! the root's error, on 64 random training windows without input noise.
-//! `cargo run --release --example probe_feet_loss -- CHECKPOINT_DIR` (needs `data/walk.safetensors`).
+//! `cargo run --release -p choreo-lab --bin probe_feet_loss -- CHECKPOINT_DIR` (needs `data/walk.safetensors`).
 use candle_core::{Tensor, D};
 fn main() {
     let dir = std::path::PathBuf::from(std::env::args().nth(1).unwrap());

@@ -1,5 +1,5 @@
 //! Walk a path with a WalkNet checkpoint and measure it (developer probe):
-//! `cargo run --release --example probe_walk CHECKPOINT_DIR [OUT.html]`.
+//! `cargo run --release -p choreo-lab --bin probe_walk CHECKPOINT_DIR [OUT.html]`.
 use choreo::engine::walk::{follow, place_seed, WalkModel, WalkParams};
 use choreo::nav::Goal;
 use glam::Vec3;

@@ -1,6 +1,6 @@
 //! Ship a pose-prior checkpoint (developers): writes `assets/models/prior.safetensors` (the
 //! VAE and the joint ranges of its training poses) and the card `assets/models/prior.ron`.
-//! `cargo run --release --example ship_prior -- CHECKPOINT_DIR [POSES] [METRICS.ron]`, POSES
+//! `cargo run --release -p choreo-lab --bin ship_prior -- CHECKPOINT_DIR [POSES] [METRICS.ron]`, POSES
 //! defaulting to `data/poses.safetensors` (`choreo data poses`), METRICS being what
 //! `prior_metrics --card FILE` wrote.
 use choreo::body::limits::JointRanges;
@@ -43,6 +43,6 @@ fn main() {
     let out = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/models");
     std::fs::create_dir_all(&out).unwrap();
     std::fs::write(out.join("prior.safetensors"), Prior::checkpoint_to_bytes(dir, &ranges).unwrap()).unwrap();
-    std::fs::write(out.join("prior.ron"), card.to_text("What assets/models/prior.safetensors is. Written by `cargo run --release --example ship_prior`.")).unwrap();
+    std::fs::write(out.join("prior.ron"), card.to_text("What assets/models/prior.safetensors is. Written by `cargo run --release -p choreo-lab --bin ship_prior`.")).unwrap();
     println!("shipped {} (step {}) to {}", dir.display(), state.step, out.display());
 }

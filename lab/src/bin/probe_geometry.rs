@@ -2,7 +2,8 @@
 //! every such frame (`choreo eval SCRIPT` counts the walking ones), each with its phase, the statement's line, the
 //! joints and what they are in. `WALKNET=DIR` walks with a WalkNet checkpoint;
 //! `ARMS=0` leaves out the arm clearance pass.
-//! `cargo run --release --example probe_geometry -- SCRIPT`
+//! `cargo run --release -p choreo-lab --bin probe_geometry -- SCRIPT`
+use choreo_lab::anchored;
 use choreo::body::joints::JOINT_NAMES;
 use choreo::engine::run::{run, EngineParams, Models};
 use choreo::engine::transition::TransModel;
@@ -18,10 +19,8 @@ fn main() {
     let walk = std::env::var("WALKNET").map_or_else(|_| WalkModel::shipped(), |d| WalkModel::load(Path::new(&d))).unwrap();
     let models = Models { walk, trans: Some(TransModel::shipped().unwrap()) };
     let grid = choreo::nav::Grid::build(&scene, choreo::nav::NavConfig::default());
-    // `ARMS=0`: without the arm clearance pass; `SIDESTEP=0`: without the sidestep pass.
-    let off = |k: &str| std::env::var(k).is_ok_and(|v| v == "0");
-    let d = EngineParams::default();
-    let params = EngineParams { arm_clearance: if off("ARMS") { None } else { d.arm_clearance }, sidestep: if off("SIDESTEP") { None } else { d.sidestep }, ..d };
+    // `ENGINE=FILE.ron`: other engine parameters (`lab/engines/`).
+    let params: EngineParams = choreo_lab::engine();
     let p = run(&plan, &models, params, Some(&grid)).expect("the engine runs");
     let pos = p.motion.positions(choreo::body::Skeleton::get());
     let route: Vec<glam::Vec3> = plan.steps.iter().filter_map(|s| if let choreo::plan::Step::Walk(w) = s { Some(w) } else { None }).flat_map(|w| w.path.iter().map(|q| glam::Vec3::from_array(*q))).collect();
@@ -40,10 +39,4 @@ fn main() {
         println!("frame {f}: {phase}: root ({:.2}, {:.2}) {:.2} m from furniture, {:.2} m off the route: {}", r.x, r.z, grid.clearance_at(r), choreo::eval::distance_to_path(r, &route), inside.join(", "));
     }
     println!("{total} frames with a joint inside geometry");
-}
-
-/// `out` with its anchor poses solved by the shipped prior.
-fn anchored(mut out: choreo::lang::Output) -> choreo::lang::Output {
-    choreo::anchors::solve(&mut out, choreo::ik::AnchorSolver::shipped().expect("the shipped prior loads"));
-    out
 }

@@ -1,7 +1,7 @@
 //! How far the walking body reaches sideways and back from its root (developer probe): the
 //! percentiles of every joint's offset across the heading, over the Bandai walking clips. The
 //! reference for the walking grid's clearance. Also how fast the pelvis moves across its own
-//! heading from one frame to the next: what a cap on the network's sideways jitter would rest on. `cargo run --release --example body_extent`
+//! heading from one frame to the next: what a cap on the network's sideways jitter would rest on. `cargo run --release -p choreo-lab --bin body_extent`
 //! (needs `../shared/mocap`).
 fn main() {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/mocap/bandai/dataset-2/data");

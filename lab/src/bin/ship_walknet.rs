@@ -1,6 +1,6 @@
 //! Ship a WalkNet checkpoint (developers): writes `assets/models/walknet.safetensors` (the
 //! network and its normalization statistics) and the card `assets/models/walknet.ron`.
-//! `cargo run --release --example ship_walknet -- CHECKPOINT_DIR [METRICS.ron]`, where the
+//! `cargo run --release -p choreo-lab --bin ship_walknet -- CHECKPOINT_DIR [METRICS.ron]`, where the
 //! metrics file is a RON map of name to text, written from the output of `walk_metrics`.
 use choreo::engine::walk::ModelCard;
 use std::collections::BTreeMap;
@@ -43,6 +43,6 @@ fn main() {
     let out = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/models");
     std::fs::create_dir_all(&out).unwrap();
     std::fs::write(out.join("walknet.safetensors"), choreo::nets::card::checkpoint_with_stats(dir).unwrap()).unwrap();
-    std::fs::write(out.join("walknet.ron"), card.to_text("What assets/models/walknet.safetensors is. Written by `cargo run --release --example ship_walknet`.")).unwrap();
+    std::fs::write(out.join("walknet.ron"), card.to_text("What assets/models/walknet.safetensors is. Written by `cargo run --release -p choreo-lab --bin ship_walknet`.")).unwrap();
     println!("shipped {} (step {}) to {}", dir.display(), state.step, out.display());
 }

@@ -1,7 +1,8 @@
 //! The turns on the spot of a script (developer probe): for each `Turn` phase (a walk that
 //! sets off back the way the body came, `engine::run::SHARP_TURN`), how far the body turns and
 //! how fast at most, how far the pelvis travels, and the toe vertex's skate over it.
-//! `cargo run --release --example probe_turns -- SCRIPT` (`ALL=1`: every transition)
+//! `cargo run --release -p choreo-lab --bin probe_turns -- SCRIPT` (`ALL=1`: every transition)
+use choreo_lab::anchored;
 use choreo::body::mesh::BodyMesh;
 use choreo::body::Skeleton;
 use choreo::engine::run::{run, EngineParams, Models, PhaseKind};
@@ -49,10 +50,4 @@ fn main() {
             skate
         );
     }
-}
-
-/// `out` with its anchor poses solved by the shipped prior.
-fn anchored(mut out: choreo::lang::Output) -> choreo::lang::Output {
-    choreo::anchors::solve(&mut out, choreo::ik::AnchorSolver::shipped().expect("the shipped prior loads"));
-    out
 }

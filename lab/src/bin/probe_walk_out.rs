@@ -1,6 +1,7 @@
 //! How the walks after actions start (developers): for each walk phase of a script, the angle
 //! between the body's heading and the path over its first second, and its pace.
-//! `cargo run --release --example probe_walk_out -- SCRIPT`
+//! `cargo run --release -p choreo-lab --bin probe_walk_out -- SCRIPT`
+use choreo_lab::anchored;
 use choreo::engine::run::PhaseKind;
 use choreo::lang::compile::{compile_source, Options};
 
@@ -10,14 +11,8 @@ fn main() {
     let out = anchored(compile_source(&path, src, None, &Options::default()));
     let plan = out.plan.expect("compiles");
     let models = choreo::engine::run::Models { walk: choreo::engine::walk::WalkModel::shipped().unwrap(), trans: Some(choreo::engine::transition::TransModel::shipped().unwrap()) };
-    // `LOCK=0`: without the contact pass; `SMOOTH=0`: without smoothing.
-    let mut params = choreo::engine::run::EngineParams::default();
-    if std::env::var("LOCK").is_ok_and(|v| v == "0") {
-        params.foot_lock = None;
-    }
-    if std::env::var("SMOOTH").is_ok_and(|v| v == "0") {
-        params.smoothing = 0.0;
-    }
+    // `ENGINE=FILE.ron`: other engine parameters (`lab/engines/`).
+    let params = choreo_lab::engine();
     let scene = choreo::scene::embedded::small_house(None).unwrap();
     let grid = choreo::nav::Grid::build(&scene, choreo::nav::NavConfig::default());
     let p = choreo::engine::run::run(&plan, &models, params, Some(&grid)).unwrap();
@@ -55,10 +50,4 @@ fn main() {
             }
         }
     }
-}
-
-/// `out` with its anchor poses solved by the shipped prior.
-fn anchored(mut out: choreo::lang::Output) -> choreo::lang::Output {
-    choreo::anchors::solve(&mut out, choreo::ik::AnchorSolver::shipped().expect("the shipped prior loads"));
-    out
 }

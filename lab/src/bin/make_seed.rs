@@ -1,5 +1,5 @@
 //! Build `assets/motion/seed_walk.npz` (developers): the first second of a Bandai normal walk,
-//! retargeted, canonicalized to its last frame. `cargo run --release --example make_seed`.
+//! retargeted, canonicalized to its last frame. `cargo run --release -p choreo-lab --bin make_seed`.
 fn main() {
     let clip = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/mocap/bandai/dataset-2_walk_normal_013.bvh.gz");
     let m = choreo::data::load_motion(&clip, false).unwrap().motion;

@@ -1,7 +1,7 @@
 //! TransNet against linear interpolation on every held-out window of the transitions cache
 //! (`choreo data transitions`), in mean joint position error (cm): per clip that is not
 //! walking (every clip with `ALL=1`), then overall; `RAW=1`: the network's frames without the joins.
-//! `cargo run --release --example probe_transnet -- [CHECKPOINT_DIR]` (default: the shipped weights).
+//! `cargo run --release -p choreo-lab --bin probe_transnet -- [CHECKPOINT_DIR]` (default: the shipped weights).
 use choreo::data::dataset::Dataset;
 use choreo::engine::transition::TransModel;
 use choreo::motion::features::decode;

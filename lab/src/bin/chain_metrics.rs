@@ -1,12 +1,13 @@
-//! Issue 6's measurements of a TransNet checkpoint on chained scripts: foot skate over the
+//! The chained-action figures of a TransNet checkpoint on chained scripts: foot skate over the
 //! transition frames (paper §4.3, right-toe vertex and toe joint), each anchor's keypoint error
 //! over its hold frames, the pelvis and feet while sitting, the joint-speed jump at every join
-//! between phases, the walks' pace, and the real-time factor. `NOLOCK=1` runs without the foot
-//! contact pass, `LIFT=0` without its swing lift; `WALKS=1` prints each walk's pace second by second; `WALKNET=DIR` walks with a
+//! between phases, the walks' pace, and the real-time factor. `ENGINE=FILE.ron` runs other engine
+//! parameters (`lab/engines/`: without the contact pass, without its swing lift, …); `WALKS=1` prints each walk's pace second by second; `WALKNET=DIR` walks with a
 //! WalkNet checkpoint instead of the shipped weights.
-//! `cargo run --release --example chain_metrics -- [TRANSNET_DIR] [--hall SEED] [SCRIPT ...]`
+//! `cargo run --release -p choreo-lab --bin chain_metrics -- [TRANSNET_DIR] [--hall SEED] [SCRIPT ...]`
 //! (default: the shipped TransNet, and the example scripts with actions in `scripts/`; with
-//! `--hall`, the scripts run in the generated Kenney hall of `common/room.rs`).
+//! `--hall`, the scripts run in the generated Kenney hall of `tests/common/room.rs`).
+use choreo_lab::anchored;
 use choreo::body::joints::{joint_index, JOINT_NAMES};
 use choreo::body::{mesh::BodyMesh, Skeleton, JOINTS};
 use choreo::engine::run::{run, EngineParams, Models, PhaseKind};
@@ -18,8 +19,7 @@ use choreo::plan::Step;
 use glam::Vec3;
 use std::path::Path;
 
-#[path = "common/room.rs"]
-mod room;
+use choreo_lab::room;
 
 fn main() {
     // As the binary runs the networks (src/main.rs): one thread.
@@ -55,23 +55,8 @@ fn main() {
             continue;
         };
         let t = std::time::Instant::now();
-        // `NOLOCK=1`: without the foot contact pass, to see the networks' own feet.
-        let mut params = if std::env::var_os("NOLOCK").is_some() { EngineParams { foot_lock: None, ..Default::default() } } else { EngineParams::default() };
-        if let Some(s) = std::env::var("STEER").ok().and_then(|v| v.parse().ok()) {
-            params.walk.steer_lookahead = s;
-        }
-        // `LIFT=0`: the contact pass without the swing lift.
-        if std::env::var("LIFT").is_ok_and(|v| v == "0") {
-            params.foot_lock = params.foot_lock.map(|l| choreo::engine::contact::FootLock { swing_lift: false, ..l });
-        }
-        // `ARMS=0`: without the arm clearance pass.
-        if std::env::var("ARMS").is_ok_and(|v| v == "0") {
-            params.arm_clearance = None;
-        }
-        // `SIDESTEP=0`: without the sidestep pass.
-        if std::env::var("SIDESTEP").is_ok_and(|v| v == "0") {
-            params.sidestep = None;
-        }
+        // `ENGINE=FILE.ron`: other engine parameters (`lab/engines/`).
+        let params: EngineParams = choreo_lab::engine();
         let grid = out.scene.as_ref().map(|s| choreo::nav::Grid::build(s, choreo::nav::NavConfig::default()));
         let p = match run(&plan, &models, params, grid.as_ref()) {
             Ok(p) => p,
@@ -168,10 +153,4 @@ fn main() {
         }
         println!("  joins: the largest jump is {:.2}× the fastest joint speed within the neighbouring phases (line {})", worst.0, worst.1);
     }
-}
-
-/// `out` with its anchor poses solved by the shipped prior.
-fn anchored(mut out: choreo::lang::Output) -> choreo::lang::Output {
-    choreo::anchors::solve(&mut out, choreo::ik::AnchorSolver::shipped().expect("the shipped prior loads"));
-    out
 }

@@ -1,4 +1,4 @@
-//! Print a clip's key joints over time (developer probe): `cargo run --release --example probe_clip CLIP`.
+//! Print a clip's key joints over time (developer probe): `cargo run --release -p choreo-lab --bin probe_clip CLIP`.
 fn main() {
     let path = std::env::args().nth(1).expect("clip path");
     let r = choreo::data::load_motion(std::path::Path::new(&path), false).unwrap();

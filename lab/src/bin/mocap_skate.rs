@@ -1,7 +1,7 @@
 //! What the skate metric gives on real walking (developer probe): the paper's foot skate of the
 //! retargeted Bandai walking clips, raw, with the floor at the toe vertex's 5th-percentile height
 //! (clips are not all at the same height). The reference for WalkNet's figure.
-//! `cargo run --release --example mocap_skate -- [STYLE_FILTER]` (needs `../shared/mocap`).
+//! `cargo run --release -p choreo-lab --bin mocap_skate -- [STYLE_FILTER]` (needs `../shared/mocap`).
 fn main() {
     let filter = std::env::args().nth(1).unwrap_or_else(|| "_walk_".into());
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/mocap/bandai/dataset-2/data");

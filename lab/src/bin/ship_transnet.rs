@@ -1,6 +1,6 @@
 //! Ship a TransNet checkpoint (developers): writes `assets/models/transnet.safetensors` (the
 //! network and its normalization statistics) and the card `assets/models/transnet.ron`.
-//! `cargo run --release --example ship_transnet -- CHECKPOINT_DIR [METRICS.ron]`, where the
+//! `cargo run --release -p choreo-lab --bin ship_transnet -- CHECKPOINT_DIR [METRICS.ron]`, where the
 //! metrics file maps a name to a measured figure (what `chain_metrics` printed).
 use choreo::engine::transition::TransCard;
 use std::collections::BTreeMap;
@@ -35,6 +35,6 @@ fn main() {
     let out = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/models");
     std::fs::create_dir_all(&out).unwrap();
     std::fs::write(out.join("transnet.safetensors"), choreo::nets::card::checkpoint_with_stats(dir).unwrap()).unwrap();
-    std::fs::write(out.join("transnet.ron"), card.to_text("What assets/models/transnet.safetensors is. Written by `cargo run --release --example ship_transnet`.")).unwrap();
+    std::fs::write(out.join("transnet.ron"), card.to_text("What assets/models/transnet.safetensors is. Written by `cargo run --release -p choreo-lab --bin ship_transnet`.")).unwrap();
     println!("shipped {} (step {}) to {}", dir.display(), state.step, out.display());
 }

@@ -1,5 +1,5 @@
 //! Teacher-forced next-frame root error of a checkpoint on validation windows, in the trainer's
-//! own terms (developer probe): `cargo run --release --example probe_teacher -- CHECKPOINT`.
+//! own terms (developer probe): `cargo run --release -p choreo-lab --bin probe_teacher -- CHECKPOINT`.
 use choreo::data::dataset::Dataset;
 use choreo::train::walknet::{Options, State, Trainer};
 

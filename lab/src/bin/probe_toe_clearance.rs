@@ -2,7 +2,7 @@
 //! horizontal toe-tip speed, the toe tip's height over the floor (percentiles) and its share of
 //! the foot skate, over the retargeted Bandai walking clips and over 60 s of WalkNet walking
 //! round a 4 m circle, smoothed and foot-locked as the engine does.
-//! `cargo run --release --example probe_toe_clearance -- [STYLE_FILTER]` (needs `../shared/mocap`).
+//! `cargo run --release -p choreo-lab --bin probe_toe_clearance -- [STYLE_FILTER]` (needs `../shared/mocap`).
 use choreo::engine::walk::{follow, place_seed, seed_walk, WalkModel, WalkParams};
 use choreo::nav::Goal;
 use glam::Vec3;
@@ -75,7 +75,7 @@ fn main() {
     let mut all = seed.clone();
     all.root.extend(&m.root);
     all.rotations.extend(&m.rotations);
-    let all = choreo::engine::smooth::smooth(&all, choreo::engine::run::DEFAULT_SMOOTHING);
+    let all = choreo::engine::smooth::smooth(&all, choreo::engine::passes::DEFAULT_SMOOTHING);
     let k = seed.len();
     let smoothed = choreo::motion::Motion { fps: all.fps, root: all.root[k..].to_vec(), rotations: all.rotations[k..].to_vec() };
     let locked = choreo::engine::contact::lock_feet(&smoothed, 0.0, Default::default());

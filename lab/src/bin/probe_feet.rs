@@ -1,5 +1,5 @@
 //! Foot contact diagnostics of a walk (developer probe): toe-vertex height and horizontal
-//! speed per frame, summarized by height band. `cargo run --release --example probe_feet CLIP|CHECKPOINT`.
+//! speed per frame, summarized by height band. `cargo run --release -p choreo-lab --bin probe_feet CLIP|CHECKPOINT`.
 use choreo::engine::walk::{follow, place_seed, WalkModel, WalkParams};
 use choreo::nav::Goal;
 use glam::Vec3;

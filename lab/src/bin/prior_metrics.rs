@@ -1,7 +1,7 @@
 //! Evidence that the pose prior is a prior and not a blur: reconstruction of held-out clips
 //! from their latent means, and poses decoded from N(0, I) checked against the data's joint
 //! ranges (knees bending backwards, legs crossing), next to the held-out data itself.
-//! `cargo run --release --example prior_metrics -- [CHECKPOINT_DIR] [--card FILE]`; without a
+//! `cargo run --release -p choreo-lab --bin prior_metrics -- [CHECKPOINT_DIR] [--card FILE]`; without a
 //! checkpoint, the shipped prior. Needs `data/poses.safetensors` (`choreo data poses`).
 use choreo::body::limits::JointRanges;
 use choreo::body::{Skeleton, JOINTS};

@@ -1,7 +1,8 @@
 //! How far the contact pass moves the feet (developer probe): per leg, the share of frames
 //! whose ankle the foot lock moves by more than 5, 10 and 30 cm, on a script's motion; and
 //! how much of the transitions' foot skate comes from toes slower or faster than a contact.
-//! `cargo run --release --example probe_lock -- SCRIPT`
+//! `cargo run --release -p choreo-lab --bin probe_lock -- SCRIPT`
+use choreo_lab::anchored;
 use choreo::lang::compile::{compile_source, Options};
 
 fn main() {
@@ -13,9 +14,9 @@ fn main() {
     let env = |k: &str| std::env::var(k).ok().and_then(|v| v.parse::<f32>().ok());
     let d = choreo::engine::contact::FootLock::default();
     let lock = choreo::engine::contact::FootLock { speed: env("LOCK_SPEED").unwrap_or(d.speed), max_slide: env("LOCK_SLIDE").unwrap_or(d.max_slide), height: env("LOCK_HEIGHT").unwrap_or(d.height), ..d };
-    let p = choreo::engine::run::run(&plan, &models, choreo::engine::run::EngineParams { foot_lock: Some(lock), ..Default::default() }, None).unwrap();
+    let p = choreo::engine::run::run(&plan, &models, { let mut p = choreo::engine::run::EngineParams::default(); p.passes.foot_lock = Some(lock); p }, None).unwrap();
     let locked = &p.motion;
-    let free = choreo::engine::run::run(&plan, &models, choreo::engine::run::EngineParams { foot_lock: None, ..Default::default() }, None).unwrap().motion;
+    let free = choreo::engine::run::run(&plan, &models, { let mut p = choreo::engine::run::EngineParams::default(); p.passes.foot_lock = None; p }, None).unwrap().motion;
     let skel = choreo::body::Skeleton::get();
     let (a, b) = (locked.positions(skel), free.positions(skel));
     let root = locked.root.iter().zip(&free.root).map(|(p, q)| p.distance(*q)).fold(0.0, f32::max);
@@ -47,10 +48,4 @@ fn main() {
         }
     }
     println!("transition frames {frames}: right toe skate {:.2} cm/frame from toes slower than {} m/s, {:.2} from faster ones", slow / frames as f32, lock.speed, fast / frames as f32);
-}
-
-/// `out` with its anchor poses solved by the shipped prior.
-fn anchored(mut out: choreo::lang::Output) -> choreo::lang::Output {
-    choreo::anchors::solve(&mut out, choreo::ik::AnchorSolver::shipped().expect("the shipped prior loads"));
-    out
 }

@@ -1,17 +1,18 @@
-//! The WalkNet numbers of issue 4: random walks across the small house and across a large
-//! generated hall (`common/room.rs`), and a 200 m loop. Each `--seed` draws other paths (and
+//! The walking figures: random walks across the small house and across a large
+//! generated hall (`tests/common/room.rs`), and a 200 m loop. Each `--seed` draws other paths (and
 //! another hall); seed 7 was used to tune the steering, seeds 3 and 42 were not looked at first.
 //!
-//! `cargo run --release --example walk_metrics -- [CHECKPOINT_DIR] [--paths N] [--seed S] [--loop-m M] [--loops N]`
-//! Environment: `BLEND`, `SWITCH`, `STRIDE`, `LOOKAHEAD`, `STEER`, `PACE_FLOOR`, `SIDEWAYS`, `ARRIVE`, `SMOOTH`, `LOCK`
-//! override the engine's parameters (`ARMS=0`: no arm clearance pass), `LOCK_SPEED`, `LOCK_SLIDE`, `LOCK_HEIGHT`, `LIFT` (0: no swing lift) the contact
-//! pass's, `SPACING` the distance between goals along a path; `DEBUG=1` lists the frames in
+//! `cargo run --release -p choreo-lab --bin walk_metrics -- [CHECKPOINT_DIR] [--engine ENGINE.ron] [--paths N] [--seed S] [--loop-m M] [--loops N]`
+//! `--engine` sets the engine's parameters as `choreo run --engine` does (`lab/engines/` has
+//! the variants the docs measure: every pass off, no swing lift, …). Environment: `SPACING`
+//! the distance between goals along a path; `DEBUG=1` lists the frames in
 //! furniture, `DEBUG=2` also each walk's approach to its end, `DEBUG=3` the track of a walk with
 //! frames in furniture.
-#[path = "common/room.rs"]
-mod room;
+use choreo_lab::room;
 
-use choreo::engine::walk::{follow, place_seed, WalkModel, WalkParams};
+use choreo::engine::passes;
+use choreo::engine::run::EngineParams;
+use choreo::engine::walk::{follow, place_seed, WalkModel};
 use choreo::eval::{distance_to_path, evaluate, Metrics};
 use choreo::motion::Motion;
 use choreo::nav::{self, Destination, Goal, Grid, NavConfig};
@@ -29,67 +30,22 @@ impl Rng {
     }
 }
 
-fn params() -> WalkParams {
-    let env = |k: &str| std::env::var(k).ok().and_then(|v| v.parse::<f32>().ok());
-    let d = WalkParams::default();
-    WalkParams { switch_radius: env("SWITCH").unwrap_or(d.switch_radius), blend: env("BLEND").unwrap_or(d.blend), stride: env("STRIDE").map_or(d.stride, |s| s as usize), lookahead: env("LOOKAHEAD").unwrap_or(d.lookahead), steer_lookahead: env("STEER").unwrap_or(d.steer_lookahead), pace_floor: env("PACE_FLOOR").unwrap_or(d.pace_floor), max_sideways: env("SIDEWAYS").unwrap_or(d.max_sideways), arrival: env("ARRIVE").unwrap_or(d.arrival), ..d }
+/// The engine's parameters: `--engine FILE.ron` (as `choreo run --engine`), else `ENGINE`'s
+/// file, else the defaults.
+static ENGINE: std::sync::OnceLock<EngineParams> = std::sync::OnceLock::new();
+
+fn engine() -> &'static EngineParams {
+    ENGINE.get_or_init(choreo_lab::engine)
 }
 
 /// Walk `goals` from a seed placed at `start` facing along the path's first segment, as the
-/// engine starts a walk, then the engine's passes: smoothing (σ `SMOOTH` frames, default the
-/// engine's), in a scene the sidestep pass (`SIDESTEP=0`: off), the contact pass (`LOCK=0`:
-/// off) and, in a scene, the arm clearance pass (`ARMS=0`: off).
+/// engine starts a walk, then the engine's passes over the frames ([`passes::apply`], the
+/// pipeline `choreo run` runs; the clearance passes only in a scene).
 fn walk(model: &WalkModel, start: Vec3, facing: Vec3, goals: &[Goal], floor: f32, grid: Option<&Grid>) -> (Motion, usize) {
     let seed = place_seed(&choreo::engine::walk::seed_walk(), start, facing);
-    let (m, reached) = follow(model, &seed, goals, params()).expect("the network runs");
-    let sigma = std::env::var("SMOOTH").ok().and_then(|v| v.parse().ok()).unwrap_or(choreo::engine::run::DEFAULT_SMOOTHING);
-    // As the engine does: smoothed with the seed in front.
-    let k = seed.len();
-    let mut all = seed.clone();
-    all.root.extend(&m.root);
-    all.rotations.extend(&m.rotations);
-    let all = choreo::engine::smooth::smooth(&all, sigma);
-    let m = sidestep(Motion { fps: all.fps, root: all.root[k..].to_vec(), rotations: all.rotations[k..].to_vec() }, grid);
-    if std::env::var("LOCK").map_or(true, |v| v != "0") {
-        let env = |k: &str| std::env::var(k).ok().and_then(|v| v.parse::<f32>().ok());
-        let d = choreo::engine::contact::FootLock::default();
-        let lock = choreo::engine::contact::FootLock { speed: env("LOCK_SPEED").unwrap_or(d.speed), max_slide: env("LOCK_SLIDE").unwrap_or(d.max_slide), height: env("LOCK_HEIGHT").unwrap_or(d.height), swing_lift: std::env::var("LIFT").map_or(true, |v| v != "0"), ..d };
-        (clear_arms(choreo::engine::contact::lock_feet(&m, floor, lock), grid), reached)
-    } else {
-        (clear_arms(m, grid), reached)
-    }
-}
-
-/// The sidestep pass (`SIDESTEP=0`: off), and what it did, printed where it did anything.
-fn sidestep(m: Motion, grid: Option<&Grid>) -> Motion {
-    match grid {
-        Some(grid) if std::env::var("SIDESTEP").map_or(true, |v| v != "0") => {
-            let d = choreo::engine::sidestep::Sidestep::default();
-            let env = |k: &str| std::env::var(k).ok().and_then(|v| v.parse::<f32>().ok());
-            let pass = choreo::engine::sidestep::Sidestep { max_shift: env("SIDESTEP_MAX").unwrap_or(d.max_shift), margin: env("SIDESTEP_MARGIN").unwrap_or(d.margin), ..d };
-            let (m, r) = choreo::engine::sidestep::sidestep(&m, grid, pass, &[]);
-            if r.frames_before > 0 {
-                println!("    sidestep: {} frames with the body in geometry before, {} after; longest shift {:.2} m, changing at up to {:.2} m/s", r.frames_before, r.frames_after, r.longest_shift, r.fastest_shift);
-            }
-            m
-        }
-        _ => m,
-    }
-}
-
-/// The arm clearance pass, and what it did (frames with an arm, margin and fingertip included,
-/// in geometry before and after it; its largest turn) printed where it did anything.
-fn clear_arms(m: Motion, grid: Option<&Grid>) -> Motion {
-    match grid {
-        Some(grid) if std::env::var("ARMS").map_or(true, |v| v != "0") => {
-            let (m, r) = choreo::engine::arms::clear_arms(&m, grid, Default::default(), &[]);
-            if r.frames_before > 0 {
-                println!("    arm clearance: {} frames with an arm in geometry before, {} after; largest turn {:.1}°", r.frames_before, r.frames_after, r.largest_turn.to_degrees());
-            }
-            m
-        }
-        _ => m,
-    }
+    let (m, reached) = follow(model, &seed, goals, engine().walk).expect("the network runs");
+    let cx = passes::Context { lead_in: &seed, floor, obstacles: grid, held: &[], engine_placed: &[] };
+    (passes::apply(m, &cx, &engine().passes), reached)
 }
 
 struct Row {
@@ -299,7 +255,7 @@ fn long_loop(model: &WalkModel, metres: f32, start: usize) -> LoopSkate {
     let walked: f32 = m.root.windows(2).map(|w| w[0].with_y(0.0).distance(w[1].with_y(0.0))).sum();
     println!("\n200 m loop starting at {start}: {} goals ({} laps of {per_lap}), reached {reached}; walked {walked:.0} m in {:.0} s of motion, {took:.0} s to generate", goals.len(), goals.len() / per_lap, m.duration());
     // Which frames belong to which goal: replay the switching rule on the motion.
-    let radius = params().switch_radius;
+    let radius = engine().walk.switch_radius;
     let mut switch_at = Vec::new();
     let mut g = 0;
     for (i, r) in m.root.iter().enumerate() {
@@ -360,6 +316,10 @@ fn main() {
             "--seed" => seed = args.next().unwrap().parse().unwrap(),
             "--loop-m" => loop_m = args.next().unwrap().parse().unwrap(),
             "--loops" => loops = args.next().unwrap().parse().unwrap(),
+            "--engine" => {
+                let path = args.next().unwrap();
+                let _ = ENGINE.set(EngineParams::load(std::path::Path::new(&path)).unwrap_or_else(|e| panic!("{e}")));
+            }
             _ => dir = Some(a),
         }
     }
@@ -367,7 +327,7 @@ fn main() {
         Some(d) => WalkModel::load(std::path::Path::new(&d)).expect("a WalkNet checkpoint"),
         None => WalkModel::shipped().expect("the shipped WalkNet"),
     };
-    println!("engine: {:?}", params());
+    println!("engine: {}", engine().to_ron().replace('\n', " "));
     let mut rng = Rng(seed);
     let house = choreo::scene::embedded::small_house(None).unwrap();
     let tmp = std::env::temp_dir().join(format!("choreo-walk-metrics-{}", std::process::id()));

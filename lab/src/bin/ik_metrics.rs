@@ -1,8 +1,8 @@
-//! Issue 5's measurements: anchor poses for the stdlib's keypoints on the embedded small house —
+//! The anchor-pose figures: anchor poses for the stdlib's keypoints on the embedded small house —
 //! `sit on` every object that can be sat on, `grab at` 0.3–1.9 m in 0.1 m steps, `lean on`
 //! every object that can be leaned on — with keypoint errors, floor, seat, joint ranges and the
 //! time per solve; then an impossible configuration.
-//! `cargo run --release --example ik_metrics [-- --json]`
+//! `cargo run --release -p choreo-lab --bin ik_metrics [-- --json]`
 use choreo::body::joints::{joint_index, JOINT_NAMES};
 use choreo::ik::{self, Problem, Verdict};
 use choreo::lang::compile::{compile_source, Options};
