@@ -12,7 +12,11 @@ use std::fmt::Write;
 fn cuboid(obj: &mut String, name: &str, min: [f32; 3], max: [f32; 3], base: usize) -> usize {
     let _ = writeln!(obj, "o {name}");
     for i in 0..8 {
-        let p = [if i & 1 == 0 { min[0] } else { max[0] }, if i & 2 == 0 { min[1] } else { max[1] }, if i & 4 == 0 { min[2] } else { max[2] }];
+        let p = [
+            if i & 1 == 0 { min[0] } else { max[0] },
+            if i & 2 == 0 { min[1] } else { max[1] },
+            if i & 4 == 0 { min[2] } else { max[2] },
+        ];
         let _ = writeln!(obj, "v {} {} {}", p[0], p[1], p[2]);
     }
     for f in [[0, 2, 3, 1], [4, 5, 7, 6], [0, 1, 5, 4], [2, 6, 7, 3], [0, 4, 6, 2], [1, 3, 7, 5]] {
@@ -33,7 +37,8 @@ fn main() {
     std::fs::write(&path, obj).expect("the scene file");
 
     // What a script can name there (`choreo scene room.obj --up y`).
-    let scene = choreo::scene::load::load_path(&path, Some(UpAxis::Y)).unwrap_or_else(|e| panic!("{e}"));
+    let scene =
+        choreo::scene::load::load_path(&path, Some(UpAxis::Y)).unwrap_or_else(|e| panic!("{e}"));
     for o in &scene.objects {
         println!("{:<16} {:<10} {:?}", o.instance, o.category, o.aabb);
     }

@@ -11,12 +11,14 @@ use choreo::lang::{self, Options};
 
 fn main() {
     let script = "walk_to shelf\ngrab at 1.0m\nsit on couch for 3s\n";
-    let mut out = lang::compile_source("example.choreo", script.to_string(), None, &Options::default());
+    let mut out =
+        lang::compile_source("example.choreo", script.to_string(), None, &Options::default());
     eprint!("{}", out.render_report(false));
     if out.has_errors() {
         std::process::exit(1);
     }
-    let solver = choreo::ik::AnchorSolver::shipped().unwrap_or_else(|e| panic!("the shipped pose prior: {e}"));
+    let solver = choreo::ik::AnchorSolver::shipped()
+        .unwrap_or_else(|e| panic!("the shipped pose prior: {e}"));
     choreo::anchors::solve(&mut out, solver);
     eprint!("{}", out.render_report(false));
     let Some(plan) = &out.plan else { std::process::exit(1) };

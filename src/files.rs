@@ -9,13 +9,17 @@ use std::path::{Path, PathBuf};
 /// file systems is not atomic), and marked with the process, so two runs do not collide.
 fn temporary(path: &Path) -> PathBuf {
     let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
-    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| "out".into());
+    let name =
+        path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| "out".into());
     dir.join(format!(".{name}.{}.tmp", std::process::id()))
 }
 
 /// Let `write` write the file at the temporary path, then rename it to `path`; on an error the
 /// temporary file is removed and `path` is untouched.
-pub fn replace_with<E: From<std::io::Error>>(path: &Path, write: impl FnOnce(&Path) -> Result<(), E>) -> Result<(), E> {
+pub fn replace_with<E: From<std::io::Error>>(
+    path: &Path,
+    write: impl FnOnce(&Path) -> Result<(), E>,
+) -> Result<(), E> {
     let tmp = temporary(path);
     let result = write(&tmp).and_then(|()| std::fs::rename(&tmp, path).map_err(E::from));
     if result.is_err() {

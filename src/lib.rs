@@ -5,9 +5,6 @@
 //! → motion → export. Each module
 //! owns one step; see `docs/architecture.md`.
 
-// Diagnostics travel in `Err` on cold paths; boxing them would only add noise.
-#![allow(clippy::result_large_err)]
-
 pub mod anchors;
 pub mod body;
 pub mod cli;

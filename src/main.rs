@@ -11,7 +11,11 @@ fn main() -> ExitCode {
     // keeps every core. Set here, before any thread exists, so setting it is sound.
     if std::env::var_os("RAYON_NUM_THREADS").is_none() {
         let training = std::env::args().nth(1).is_some_and(|c| c == "train");
-        let n = if training { std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1) } else { 1 };
+        let n = if training {
+            std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1)
+        } else {
+            1
+        };
         // SAFETY: no other thread has been started yet.
         unsafe { std::env::set_var("RAYON_NUM_THREADS", n.to_string()) };
     }

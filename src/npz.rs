@@ -29,7 +29,8 @@ pub enum Entry {
 }
 
 pub fn read(bytes: &[u8]) -> Result<BTreeMap<String, Entry>, String> {
-    let mut zip = zip::ZipArchive::new(std::io::Cursor::new(bytes)).map_err(|e| format!("not an npz (zip) archive: {e}"))?;
+    let mut zip = zip::ZipArchive::new(std::io::Cursor::new(bytes))
+        .map_err(|e| format!("not an npz (zip) archive: {e}"))?;
     let mut out = BTreeMap::new();
     for i in 0..zip.len() {
         let mut f = zip.by_index(i).map_err(|e| e.to_string())?;
@@ -49,30 +50,60 @@ fn parse_npy(b: &[u8]) -> Result<Entry, String> {
         1 => (u16::from_le_bytes([b[8], b[9]]) as usize, 10),
         _ => (u32::from_le_bytes([b[8], b[9], b[10], b[11]]) as usize, 12),
     };
-    let header = std::str::from_utf8(b.get(start..start + header_len).ok_or("truncated header")?).map_err(|_| "bad header")?;
+    let header = std::str::from_utf8(b.get(start..start + header_len).ok_or("truncated header")?)
+        .map_err(|_| "bad header")?;
     let field = |key: &str| -> Option<&str> {
         let i = header.find(&format!("'{key}'"))? + key.len() + 2;
         let rest = header[i..].trim_start_matches([':', ' ']);
         Some(rest)
     };
-    let descr = field("descr").and_then(|r| r.strip_prefix('\'')).and_then(|r| r.split('\'').next()).ok_or("no descr")?;
+    let descr = field("descr")
+        .and_then(|r| r.strip_prefix('\''))
+        .and_then(|r| r.split('\'').next())
+        .ok_or("no descr")?;
     if field("fortran_order").is_some_and(|r| r.starts_with("True")) {
         return Err("Fortran-ordered arrays are not supported".into());
     }
-    let shape_text = field("shape").and_then(|r| r.strip_prefix('(')).and_then(|r| r.split(')').next()).ok_or("no shape")?;
-    let shape: Vec<usize> = shape_text.split(',').map(str::trim).filter(|s| !s.is_empty()).map(|s| s.parse::<usize>().map_err(|_| format!("bad shape `{shape_text}`"))).collect::<Result<_, _>>()?;
+    let shape_text = field("shape")
+        .and_then(|r| r.strip_prefix('('))
+        .and_then(|r| r.split(')').next())
+        .ok_or("no shape")?;
+    let shape: Vec<usize> = shape_text
+        .split(',')
+        .map(str::trim)
+        .filter(|s| !s.is_empty())
+        .map(|s| s.parse::<usize>().map_err(|_| format!("bad shape `{shape_text}`")))
+        .collect::<Result<_, _>>()?;
     let n: usize = shape.iter().product();
     let data = &b[start + header_len..];
-    let le = |k: usize| -> Result<&[u8], String> { data.get(..n * k).ok_or_else(|| format!("truncated data ({} of {} bytes)", data.len(), n * k)) };
+    let le = |k: usize| -> Result<&[u8], String> {
+        data.get(..n * k)
+            .ok_or_else(|| format!("truncated data ({} of {} bytes)", data.len(), n * k))
+    };
     let values: Vec<f64> = match descr {
-        "<f8" => le(8)?.chunks_exact(8).map(|c| f64::from_le_bytes(c.try_into().unwrap())).collect(),
-        "<f4" => le(4)?.chunks_exact(4).map(|c| f32::from_le_bytes(c.try_into().unwrap()) as f64).collect(),
-        "<i8" => le(8)?.chunks_exact(8).map(|c| i64::from_le_bytes(c.try_into().unwrap()) as f64).collect(),
-        "<i4" => le(4)?.chunks_exact(4).map(|c| i32::from_le_bytes(c.try_into().unwrap()) as f64).collect(),
+        "<f8" => {
+            le(8)?.chunks_exact(8).map(|c| f64::from_le_bytes(c.try_into().unwrap())).collect()
+        }
+        "<f4" => le(4)?
+            .chunks_exact(4)
+            .map(|c| f32::from_le_bytes(c.try_into().unwrap()) as f64)
+            .collect(),
+        "<i8" => le(8)?
+            .chunks_exact(8)
+            .map(|c| i64::from_le_bytes(c.try_into().unwrap()) as f64)
+            .collect(),
+        "<i4" => le(4)?
+            .chunks_exact(4)
+            .map(|c| i32::from_le_bytes(c.try_into().unwrap()) as f64)
+            .collect(),
         d if d.starts_with("<U") || d.starts_with("|S") => {
             let width: usize = d[2..].parse().map_err(|_| format!("bad dtype {d}"))?;
             let text = if d.starts_with("<U") {
-                le(width * 4)?.chunks_exact(4).filter_map(|c| char::from_u32(u32::from_le_bytes(c.try_into().unwrap()))).filter(|c| *c != '\0').collect()
+                le(width * 4)?
+                    .chunks_exact(4)
+                    .filter_map(|c| char::from_u32(u32::from_le_bytes(c.try_into().unwrap())))
+                    .filter(|c| *c != '\0')
+                    .collect()
             } else {
                 String::from_utf8_lossy(le(width)?).trim_end_matches('\0').to_string()
             };
@@ -108,7 +139,8 @@ pub fn write(entries: &[(&str, Entry)]) -> Vec<u8> {
     let mut buf = std::io::Cursor::new(Vec::new());
     {
         let mut zip = zip::ZipWriter::new(&mut buf);
-        let opts = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Stored);
+        let opts = zip::write::SimpleFileOptions::default()
+            .compression_method(zip::CompressionMethod::Stored);
         for (name, e) in entries {
             let mut bytes = Vec::new();
             match e {
@@ -144,7 +176,11 @@ mod tests {
     #[test]
     fn arrays_and_text_round_trip() {
         let a = Array::new(vec![2, 3], vec![1.0, 2.0, 3.0, 4.5, -5.0, 6.25]);
-        let bytes = write(&[("poses", Entry::Array(a.clone())), ("gender", Entry::Text("neutral".into())), ("fps", Entry::Array(Array::new(vec![], vec![30.0])))]);
+        let bytes = write(&[
+            ("poses", Entry::Array(a.clone())),
+            ("gender", Entry::Text("neutral".into())),
+            ("fps", Entry::Array(Array::new(vec![], vec![30.0]))),
+        ]);
         let back = read(&bytes).unwrap();
         assert!(matches!(&back["poses"], Entry::Array(x) if *x == a));
         assert!(matches!(&back["gender"], Entry::Text(t) if t == "neutral"));

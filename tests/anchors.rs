@@ -2,9 +2,9 @@
 //! the keypoints they make, tells an impossible configuration from a possible one, and the
 //! compiler turns keypoints no pose meets into a diagnostic at the statement.
 
-use choreo::body::{Skeleton, JOINTS};
-use choreo::ik::{self, standing_height, Problem, Verdict};
-use choreo::lang::compile::{compile_source, Options};
+use choreo::body::{JOINTS, Skeleton};
+use choreo::ik::{self, Problem, Verdict, standing_height};
+use choreo::lang::compile::{Options, compile_source};
 use choreo::motion::canonical::yaw_of;
 use glam::{Quat, Vec3};
 use std::path::Path;
@@ -30,7 +30,8 @@ fn the_solver_recovers_real_poses_from_their_keypoints() {
         let p = s.fk(root, &rot).positions;
         // Two feet and a hand, as `grab` gives; feet keypoints are where the feet stand.
         let joints = [10, 11, 23];
-        let keypoints: Vec<(usize, Vec3)> = joints.iter().map(|&j| (j, p[j] - Vec3::Y * standing_height(j))).collect();
+        let keypoints: Vec<(usize, Vec3)> =
+            joints.iter().map(|&j| (j, p[j] - Vec3::Y * standing_height(j))).collect();
         let floor = keypoints.iter().filter(|k| k.0 != 23).map(|k| k.1.y).fold(f32::MAX, f32::min);
         let facing = Quat::from_rotation_y(yaw_of(rot[0])) * Vec3::Z;
         let problem = Problem { keypoints, facing, floor, seat: None, seed: None };
@@ -47,7 +48,11 @@ fn the_solver_recovers_real_poses_from_their_keypoints() {
 fn a_hand_out_of_reach_with_the_feet_wide_apart_is_not_met() {
     let prior = ik::Prior::shipped().unwrap();
     let problem = Problem {
-        keypoints: vec![(23, Vec3::new(0.0, 2.6, 0.4)), (10, Vec3::new(0.75, 0.0, 0.0)), (11, Vec3::new(-0.75, 0.0, 0.0))],
+        keypoints: vec![
+            (23, Vec3::new(0.0, 2.6, 0.4)),
+            (10, Vec3::new(0.75, 0.0, 0.0)),
+            (11, Vec3::new(-0.75, 0.0, 0.0)),
+        ],
         facing: Vec3::Z,
         floor: 0.0,
         seat: None,
@@ -60,9 +65,18 @@ fn a_hand_out_of_reach_with_the_feet_wide_apart_is_not_met() {
 #[test]
 fn a_hand_on_the_floor_under_a_standing_pelvis_is_a_diagnostic_at_the_pose() {
     let text = "pose at (3.0, -0.5) {\n  pelvis: here + (0, 0.90, 0)\n  right_hand: here + (-0.1, 0, 0.3)\n  left_foot: here + (0.11, 0, 0)\n  right_foot: here + (-0.11, 0, 0)\n}\n";
-    let out = crate::common::anchored(compile_source("reach.choreo", text.to_string(), None, &Options::default()));
+    let out = crate::common::anchored(compile_source(
+        "reach.choreo",
+        text.to_string(),
+        None,
+        &Options::default(),
+    ));
     assert!(out.plan.is_none());
-    let d = out.diagnostics.iter().find(|d| d.code == "E0008").unwrap_or_else(|| panic!("{:?}", out.diagnostics));
+    let d = out
+        .diagnostics
+        .iter()
+        .find(|d| d.code == "E0008")
+        .unwrap_or_else(|| panic!("{:?}", out.diagnostics));
     assert!(d.message.contains("cannot be posed"), "{}", d.message);
     let span = d.primary.as_ref().expect("a span").span;
     assert_eq!(out.sources.line_col(span.source, span.start).0, 1, "at the pose statement");
@@ -70,15 +84,27 @@ fn a_hand_on_the_floor_under_a_standing_pelvis_is_a_diagnostic_at_the_pose() {
 
 #[test]
 fn every_action_of_the_plan_carries_its_anchor_and_keypoint_errors() {
-    let out = crate::common::anchored(compile_source("demo.choreo", "walk_to shelf\ngrab at 1.0m\nsit on couch\n".into(), None, &Options::default()));
+    let out = crate::common::anchored(compile_source(
+        "demo.choreo",
+        "walk_to shelf\ngrab at 1.0m\nsit on couch\n".into(),
+        None,
+        &Options::default(),
+    ));
     assert!(!out.has_errors(), "{:?}", out.diagnostics);
     let plan = out.plan.unwrap();
-    let acts: Vec<_> = plan.steps.iter().filter_map(|s| if let choreo::plan::Step::Act(a) = s { Some(a) } else { None }).collect();
+    let acts: Vec<_> = plan
+        .steps
+        .iter()
+        .filter_map(|s| if let choreo::plan::Step::Act(a) = s { Some(a) } else { None })
+        .collect();
     assert_eq!(acts.len(), 2);
     for a in acts {
         let anchor = a.anchor.as_ref().expect("an anchor");
         assert_eq!(anchor.rotations.len(), JOINTS);
-        assert_eq!(anchor.errors.keys().collect::<Vec<_>>(), a.keypoints.keys().collect::<Vec<_>>());
+        assert_eq!(
+            anchor.errors.keys().collect::<Vec<_>>(),
+            a.keypoints.keys().collect::<Vec<_>>()
+        );
         assert!(anchor.errors.values().all(|&e| e <= 0.05), "{}: {:?}", a.action, anchor.errors);
     }
     // And the RON round-trips.

@@ -38,12 +38,19 @@ fn uses(module: &str, forbidden: &[&str]) -> Vec<String> {
             let code = line.split("//").next().unwrap_or("");
             for f in forbidden {
                 let named = if f.starts_with("crate::") {
-                    code.contains(&format!("{f}::")) || code.contains(&format!("{f};")) || code.contains(&format!("{f}::{{"))
+                    code.contains(&format!("{f}::"))
+                        || code.contains(&format!("{f};"))
+                        || code.contains(&format!("{f}::{{"))
                 } else {
                     code.split(|c: char| !(c.is_alphanumeric() || c == '_')).any(|w| w == *f)
                 };
                 if named {
-                    found.push(format!("{}:{}: {}", file.strip_prefix(env!("CARGO_MANIFEST_DIR")).unwrap().display(), i + 1, line.trim()));
+                    found.push(format!(
+                        "{}:{}: {}",
+                        file.strip_prefix(env!("CARGO_MANIFEST_DIR")).unwrap().display(),
+                        i + 1,
+                        line.trim()
+                    ));
                 }
             }
         }
@@ -58,7 +65,18 @@ fn assert_none(module: &str, forbidden: &[&str]) {
 
 #[test]
 fn the_front_end_knows_no_network() {
-    let back_end = ["crate::nets", "crate::ik", "crate::engine", "crate::train", "crate::cli", "crate::export", "crate::eval", "candle_core", "candle_nn", "candle"];
+    let back_end = [
+        "crate::nets",
+        "crate::ik",
+        "crate::engine",
+        "crate::train",
+        "crate::cli",
+        "crate::export",
+        "crate::eval",
+        "candle_core",
+        "candle_nn",
+        "candle",
+    ];
     for module in ["lang", "scene", "nav", "plan", "anchors"] {
         assert_none(module, &back_end);
     }
@@ -66,16 +84,45 @@ fn the_front_end_knows_no_network() {
 
 #[test]
 fn the_networks_know_no_scene_or_language() {
-    assert_none("nets", &["crate::lang", "crate::scene", "crate::nav", "crate::plan", "crate::anchors", "crate::engine", "crate::ik", "crate::train", "crate::cli", "crate::data"]);
+    assert_none(
+        "nets",
+        &[
+            "crate::lang",
+            "crate::scene",
+            "crate::nav",
+            "crate::plan",
+            "crate::anchors",
+            "crate::engine",
+            "crate::ik",
+            "crate::train",
+            "crate::cli",
+            "crate::data",
+        ],
+    );
 }
 
 #[test]
 fn stages_do_not_reach_into_later_ones() {
     // The exporters write motion; they do not make it.
-    assert_none("export", &["crate::engine", "crate::nets", "crate::ik", "crate::train", "crate::lang", "crate::cli"]);
+    assert_none(
+        "export",
+        &["crate::engine", "crate::nets", "crate::ik", "crate::train", "crate::lang", "crate::cli"],
+    );
     // The body and motion are below everything that moves it.
     for module in ["body", "motion"] {
-        assert_none(module, &["crate::data", "crate::nets", "crate::ik", "crate::engine", "crate::train", "crate::lang", "crate::cli", "crate::eval"]);
+        assert_none(
+            module,
+            &[
+                "crate::data",
+                "crate::nets",
+                "crate::ik",
+                "crate::engine",
+                "crate::train",
+                "crate::lang",
+                "crate::cli",
+                "crate::eval",
+            ],
+        );
     }
     // Inverse kinematics runs on a trained prior; it does not train one.
     assert_none("ik", &["crate::train", "crate::engine", "crate::cli", "crate::lang"]);

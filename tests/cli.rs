@@ -4,7 +4,11 @@ use std::path::PathBuf;
 use std::process::{Command, Output};
 
 fn choreo(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_choreo")).args(args).current_dir(env!("CARGO_MANIFEST_DIR")).output().unwrap()
+    Command::new(env!("CARGO_BIN_EXE_choreo"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap()
 }
 
 fn text(b: &[u8]) -> String {
@@ -31,7 +35,12 @@ fn check_fails_with_the_diagnostic_on_a_bad_script() {
     let out = choreo(&["check", script.to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(1));
     let err = text(&out.stderr);
-    assert!(err.contains("E0002") && err.contains("did you mean `shelf`") && err.contains("bad.choreo:1:9"), "{err}");
+    assert!(
+        err.contains("E0002")
+            && err.contains("did you mean `shelf`")
+            && err.contains("bad.choreo:1:9"),
+        "{err}"
+    );
 }
 
 #[test]
@@ -77,7 +86,10 @@ fn plan_reports_each_anchor_pose_and_how_close_it_comes_to_its_keypoints() {
     let out = choreo(&["plan", "scripts/demo.choreo"]);
     assert!(out.status.success(), "{}", text(&out.stderr));
     let err = text(&out.stderr);
-    assert!(err.contains("line 4 `grab`: anchor pose within") && err.contains("right_hand"), "{err}");
+    assert!(
+        err.contains("line 4 `grab`: anchor pose within") && err.contains("right_hand"),
+        "{err}"
+    );
     assert!(err.contains("line 5 `sit on`: anchor pose within") && err.contains("pelvis"), "{err}");
     assert!(text(&out.stdout).contains("anchor: Some(Anchor("), "the RON carries the pose");
 }
@@ -90,7 +102,12 @@ fn keypoints_no_natural_pose_meets_stop_run_with_a_diagnostic_and_no_file() {
     let out = choreo(&["run", script.to_str().unwrap(), "-o", target.to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(1));
     let err = text(&out.stderr);
-    assert!(err.contains("E0008") && err.contains("cannot be posed") && err.contains("reach_floor.choreo:1:1"), "{err}");
+    assert!(
+        err.contains("E0008")
+            && err.contains("cannot be posed")
+            && err.contains("reach_floor.choreo:1:1"),
+        "{err}"
+    );
     assert!(!target.exists());
 }
 
@@ -111,7 +128,10 @@ fn scene_lists_objects_categories_and_what_they_afford() {
     let out = choreo(&["scene"]);
     assert!(out.status.success());
     let s = text(&out.stdout);
-    assert!(s.contains("SofaC_01_001") && s.contains("sofa") && s.contains("sit at 0.49 m (backrest)"), "{s}");
+    assert!(
+        s.contains("SofaC_01_001") && s.contains("sofa") && s.contains("sit at 0.49 m (backrest)"),
+        "{s}"
+    );
     assert!(s.contains("walkable floor"));
 }
 
@@ -131,7 +151,12 @@ fn every_example_script_checks_clean_on_the_default_scene() {
         if path.extension().is_some_and(|e| e == "choreo") {
             let out = choreo(&["check", path.to_str().unwrap()]);
             assert!(out.status.success(), "{}: {}", path.display(), text(&out.stderr));
-            assert!(out.stderr.is_empty(), "{}: no warnings either: {}", path.display(), text(&out.stderr));
+            assert!(
+                out.stderr.is_empty(),
+                "{}: no warnings either: {}",
+                path.display(),
+                text(&out.stderr)
+            );
             n += 1;
         }
     }
@@ -155,12 +180,20 @@ fn bench_walknet_reports_time_per_frame_and_flops() {
     let out = choreo(&["bench", "walknet", "--size", "tiny", "--seconds", "1"]);
     assert!(out.status.success(), "{}", text(&out.stderr));
     let s = text(&out.stdout);
-    assert!(s.contains("ms/frame") && s.contains("real-time") && s.contains("MFLOP per call"), "{s}");
+    assert!(
+        s.contains("ms/frame") && s.contains("real-time") && s.contains("MFLOP per call"),
+        "{s}"
+    );
 }
 
 #[test]
 fn eval_measures_a_clip_as_a_table_or_json() {
-    let out = choreo(&["eval", "tests/fixtures/mocap/bandai/dataset-2_walk_normal_013.bvh.gz", "--format", "json"]);
+    let out = choreo(&[
+        "eval",
+        "tests/fixtures/mocap/bandai/dataset-2_walk_normal_013.bvh.gz",
+        "--format",
+        "json",
+    ]);
     assert!(out.status.success(), "{}", text(&out.stderr));
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert!(v["foot_skate_vertex"].as_f64().unwrap() < 1.0);
@@ -176,7 +209,8 @@ fn eval_of_a_script_with_actions_measures_its_walks_and_its_transitions() {
     let out = choreo(&["eval", script.to_str().unwrap(), "--format", "json"]);
     assert!(out.status.success(), "{}", text(&out.stderr));
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    let lines: Vec<u64> = v["walks"].as_array().unwrap().iter().map(|w| w["line"].as_u64().unwrap()).collect();
+    let lines: Vec<u64> =
+        v["walks"].as_array().unwrap().iter().map(|w| w["line"].as_u64().unwrap()).collect();
     assert_eq!(lines.first(), Some(&1), "{v}");
     assert_eq!(lines.last(), Some(&3), "{v}");
     // Into the grab, out of it into walking: two transitions of 59 infilled frames and more.

@@ -24,7 +24,10 @@ fn unknown_object_suggests_a_name_and_lists_the_categories() {
     let d = check("walk_to shlef", "E0002", "shlef");
     let help = d.help.unwrap();
     assert!(help.contains("did you mean `shelf`"), "{help}");
-    assert!(help.contains("sofa") && help.contains("wardrobe"), "lists the scene's categories: {help}");
+    assert!(
+        help.contains("sofa") && help.contains("wardrobe"),
+        "lists the scene's categories: {help}"
+    );
     check("sit on sofaa", "E0002", "sofaa");
     check("walk_to shelf\ngrab unicorn at 1m", "E0002", "unicorn");
 }
@@ -37,19 +40,31 @@ fn ambiguous_instance_name_lists_the_candidates() {
 
 #[test]
 fn unknown_joint_suggests_the_nearest_smpl_name() {
-    let d = check("pose at (3, -0.5) { left_fot: here, right_foot: here + (0.2, 0, 0), pelvis: here + (0.1, 0.9, 0) }", "E0004", "left_fot");
+    let d = check(
+        "pose at (3, -0.5) { left_fot: here, right_foot: here + (0.2, 0, 0), pelvis: here + (0.1, 0.9, 0) }",
+        "E0004",
+        "left_fot",
+    );
     assert!(d.help.unwrap().contains("did you mean `left_foot`"));
 }
 
 #[test]
 fn unknown_joint_in_a_user_action_is_caught_at_its_definition() {
-    check("action wave at <t: object> {\n  right_palm: t.center\n}\nwait 1s", "E0004", "right_palm");
+    check(
+        "action wave at <t: object> {\n  right_palm: t.center\n}\nwait 1s",
+        "E0004",
+        "right_palm",
+    );
 }
 
 #[test]
 fn bad_units_say_what_was_expected() {
     let d = check("walk_to shelf\ngrab at 3s", "E0005", "3s");
-    assert!(d.message.contains("expected a length") && d.message.contains("duration"), "{}", d.message);
+    assert!(
+        d.message.contains("expected a length") && d.message.contains("duration"),
+        "{}",
+        d.message
+    );
     check("wait 2m", "E0005", "2m");
     check("sit on couch for 3m", "E0005", "3m");
     check("walk_to shelf\ngrab at 1.4", "E0005", "1.4");
@@ -58,16 +73,24 @@ fn bad_units_say_what_was_expected() {
 
 /// A walkable spot of the house that no path from the default start reaches.
 fn closed_off_point() -> (f32, f32) {
-    use choreo::nav::{search, Grid, NavConfig};
+    use choreo::nav::{Grid, NavConfig, search};
     let scene = choreo::scene::embedded::small_house(None).unwrap();
     let grid = Grid::build(&scene, NavConfig::default());
     let start = search::nearest_free(&grid, scene.floor_point(3.0, -0.5), 1.0).unwrap();
-    let reachable: std::collections::HashSet<_> = pathfinding::directed::bfs::bfs_reach(start, |c| {
-        let c = *c;
-        [(1, 0), (-1, 0), (0, 1), (0, -1)].into_iter().map(move |(a, b)| (c.0 + a, c.1 + b)).filter(|n| grid.is_free(*n)).collect::<Vec<_>>()
-    })
-    .collect();
-    let cell = grid.free_cells().find(|c| !reachable.contains(c)).expect("the house has a closed-off walkable spot");
+    let reachable: std::collections::HashSet<_> =
+        pathfinding::directed::bfs::bfs_reach(start, |c| {
+            let c = *c;
+            [(1, 0), (-1, 0), (0, 1), (0, -1)]
+                .into_iter()
+                .map(move |(a, b)| (c.0 + a, c.1 + b))
+                .filter(|n| grid.is_free(*n))
+                .collect::<Vec<_>>()
+        })
+        .collect();
+    let cell = grid
+        .free_cells()
+        .find(|c| !reachable.contains(c))
+        .expect("the house has a closed-off walkable spot");
     let p = scene.to_file(grid.center(cell));
     ((p.x * 100.0).round() / 100.0, (p.y * 100.0).round() / 100.0)
 }
@@ -102,16 +125,28 @@ fn height_out_of_reach_points_at_the_statement_and_the_height() {
 
 #[test]
 fn poses_no_human_can_take_are_refused() {
-    let d = check("pose at (3, -0.5) { left_foot: here + (-1, 0, 0), right_foot: here + (1, 0, 0), pelvis: here + (0, 0.9, 0) }", "E0008", "right_foot: here + (1, 0, 0)");
+    let d = check(
+        "pose at (3, -0.5) { left_foot: here + (-1, 0, 0), right_foot: here + (1, 0, 0), pelvis: here + (0, 0.9, 0) }",
+        "E0008",
+        "right_foot: here + (1, 0, 0)",
+    );
     assert!(d.message.contains("2.00 m apart"), "{}", d.message);
-    let d = check("pose at (3, -0.5) { left_foot: here + (-0.1, 0, 0), right_foot: here + (0.1, 0, 0), right_hand: here + (0, 2.0, 1.5) }", "E0008", "right_hand: here + (0, 2.0, 1.5)");
+    let d = check(
+        "pose at (3, -0.5) { left_foot: here + (-0.1, 0, 0), right_foot: here + (0.1, 0, 0), right_hand: here + (0, 2.0, 1.5) }",
+        "E0008",
+        "right_hand: here + (0, 2.0, 1.5)",
+    );
     assert!(d.message.contains("from the nearest foot"), "{}", d.message);
 }
 
 #[test]
 fn sitting_on_an_object_with_no_seat_is_reported() {
     let d = check("sit on wardrobe", "E0009", "sit on wardrobe");
-    assert!(d.message.contains("Wardrobe_01_001") && d.message.contains("sitting height"), "{}", d.message);
+    assert!(
+        d.message.contains("Wardrobe_01_001") && d.message.contains("sitting height"),
+        "{}",
+        d.message
+    );
 }
 
 #[test]
@@ -146,7 +181,10 @@ fn several_errors_are_all_reported_in_one_run() {
 
 #[test]
 fn reading_a_z_up_scene_as_y_up_warns() {
-    let script = format!("scene \"{}/assets/scenes/small_house/small_house.obj\" up y\nwait 1s", env!("CARGO_MANIFEST_DIR"));
+    let script = format!(
+        "scene \"{}/assets/scenes/small_house/small_house.obj\" up y\nwait 1s",
+        env!("CARGO_MANIFEST_DIR")
+    );
     let out = compile(&script);
     let w: Vec<_> = out.diagnostics.iter().filter(|d| d.code == "W0001").collect();
     assert_eq!(w.len(), 1, "{:?}", out.diagnostics);
@@ -157,7 +195,10 @@ fn reading_a_z_up_scene_as_y_up_warns() {
 fn diagnostics_render_with_code_location_and_help() {
     let out = compile("walk_to shelf\ngrab at 3s");
     let text = out.diagnostics[0].render(&out.sources, false);
-    assert!(text.contains("E0005") && text.contains("test.choreo:2:9") && text.contains("Help:"), "{text}");
+    assert!(
+        text.contains("E0005") && text.contains("test.choreo:2:9") && text.contains("Help:"),
+        "{text}"
+    );
     let json = out.diagnostics[0].to_json(&out.sources);
     assert_eq!(json["code"], "E0005");
     assert_eq!(json["primary"]["line"], 2);

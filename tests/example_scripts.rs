@@ -7,7 +7,7 @@
 use crate::usd;
 use choreo::body::Skeleton;
 use choreo::ik::standing_height;
-use choreo::lang::compile::{compile_path, Options};
+use choreo::lang::compile::{Options, compile_path};
 use choreo::plan::Step;
 use glam::Vec3;
 use std::path::Path;
@@ -18,17 +18,23 @@ fn runs_and_reaches_every_action(name: &str) {
     let dir = std::env::temp_dir().join(format!("choreo-examples-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let out = dir.join(format!("{name}.usda"));
-    let r = std::process::Command::new(env!("CARGO_BIN_EXE_choreo")).args(["run", script.to_str().unwrap(), "-o", out.to_str().unwrap()]).output().unwrap();
+    let r = std::process::Command::new(env!("CARGO_BIN_EXE_choreo"))
+        .args(["run", script.to_str().unwrap(), "-o", out.to_str().unwrap()])
+        .output()
+        .unwrap();
     assert!(r.status.success(), "{name}: {}", String::from_utf8_lossy(&r.stderr));
     let (ok, report) = usd::validate(&out, None);
     assert!(ok, "{name}: {report}");
 
-    let plan = crate::common::anchored(compile_path(&script, &Options::default())).plan.expect("the script compiles");
+    let plan = crate::common::anchored(compile_path(&script, &Options::default()))
+        .plan
+        .expect("the script compiles");
     let m = choreo::data::usda::load(&out).unwrap();
     let positions = m.positions(Skeleton::get());
     for step in &plan.steps {
         let Step::Act(a) = step else { continue };
-        let limit = |joint: &str| if joint == "pelvis" && a.action == "sit on" { 0.10 } else { 0.05 };
+        let limit =
+            |joint: &str| if joint == "pelvis" && a.action == "sit on" { 0.10 } else { 0.05 };
         let worst = |f: usize| {
             a.keypoints
                 .iter()
@@ -40,7 +46,12 @@ fn runs_and_reaches_every_action(name: &str) {
                 .fold(0.0, f32::max)
         };
         let best = (0..positions.len()).map(worst).fold(f32::MAX, f32::min);
-        assert!(best <= 1.0, "{name} line {} `{}`: no frame reaches its keypoints (closest at {best:.2}× the limit)", a.line, a.action);
+        assert!(
+            best <= 1.0,
+            "{name} line {} `{}`: no frame reaches its keypoints (closest at {best:.2}× the limit)",
+            a.line,
+            a.action
+        );
     }
     let _ = std::fs::remove_file(&out);
 }

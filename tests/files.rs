@@ -35,7 +35,11 @@ fn the_command_line_scene_and_up_axis_override_the_script() {
     std::fs::copy(house_obj(), d.join("house.obj")).unwrap();
     let script = d.join("s.choreo");
     std::fs::write(&script, "scene \"missing.obj\" up y\nwalk_to sofa\n").unwrap();
-    let opts = choreo::lang::Options { scene: Some(d.join("house.obj")), up: Some(choreo::scene::UpAxis::Z), ..Default::default() };
+    let opts = choreo::lang::Options {
+        scene: Some(d.join("house.obj")),
+        up: Some(choreo::scene::UpAxis::Z),
+        ..Default::default()
+    };
     let out = common::anchored(choreo::lang::compile_path(&script, &opts));
     assert!(!out.has_errors(), "{:?}", out.diagnostics);
 }
@@ -65,7 +69,11 @@ fn used_files_add_actions_and_aliases_that_scripts_call() {
     let script = d.join("s.choreo");
     std::fs::write(&script, "use \"my_actions.choreo\"\nwave at telly\n").unwrap();
     let out = compile_at(&script);
-    assert!(!out.has_errors(), "{:?}", out.diagnostics.iter().map(|d| d.render(&out.sources, false)).collect::<Vec<_>>());
+    assert!(
+        !out.has_errors(),
+        "{:?}",
+        out.diagnostics.iter().map(|d| d.render(&out.sources, false)).collect::<Vec<_>>()
+    );
     let plan = out.plan.unwrap();
     let a = acts(&plan)[0];
     assert_eq!(a.action, "wave at");
@@ -154,7 +162,10 @@ fn y_up_scenes_need_no_conversion() {
     let script = d.join("s.choreo");
     std::fs::write(&script, "scene \"house_y.obj\"\nstart at (3, 0.5)\nsit on couch\n").unwrap();
     let out = compile_at(&script);
-    assert!(out.diagnostics.iter().all(|d| d.code != "W0001"), "a Y-up file read as Y-up gets no warning");
+    assert!(
+        out.diagnostics.iter().all(|d| d.code != "W0001"),
+        "a Y-up file read as Y-up gets no warning"
+    );
     let y = out.plan.unwrap();
     let (z, _) = compile_plan("start at (3, -0.5)\nsit on couch");
     assert_eq!(acts(&y)[0].keypoints, acts(&z)[0].keypoints, "the same motion either way");

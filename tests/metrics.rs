@@ -7,7 +7,8 @@ use glam::Vec3;
 use std::path::Path;
 
 fn walk() -> choreo::motion::Motion {
-    let clip = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/mocap/bandai/dataset-2_walk_normal_013.bvh.gz");
+    let clip = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/fixtures/mocap/bandai/dataset-2_walk_normal_013.bvh.gz");
     choreo::data::load_motion(&clip, false).unwrap().motion
 }
 
@@ -19,10 +20,24 @@ fn a_real_walk_scores_like_real_mocap() {
     let toe = vertex_track(&m, mesh, skel, right_toe_vertex(mesh));
     let lowest = toe.iter().map(|p| p.y).fold(f32::MAX, f32::min);
     assert!((-0.03..0.03).contains(&lowest), "the toe vertex reaches the floor: {lowest:.3} m");
-    let metrics = evaluate(&m, 0.0, Some(&[m.root[0], *m.root.last().unwrap()]), Some(*m.root.last().unwrap()), None);
-    assert!(metrics.foot_skate_vertex < 1.0 && metrics.foot_skate_joint < 1.0, "{}", metrics.table());
+    let metrics = evaluate(
+        &m,
+        0.0,
+        Some(&[m.root[0], *m.root.last().unwrap()]),
+        Some(*m.root.last().unwrap()),
+        None,
+    );
+    assert!(
+        metrics.foot_skate_vertex < 1.0 && metrics.foot_skate_joint < 1.0,
+        "{}",
+        metrics.table()
+    );
     assert_eq!(metrics.final_goal_error, Some(0.0));
-    assert!(metrics.path_deviation_max.unwrap() < 0.5, "walks roughly straight: {}", metrics.table());
+    assert!(
+        metrics.path_deviation_max.unwrap() < 0.5,
+        "walks roughly straight: {}",
+        metrics.table()
+    );
     assert!(metrics.jitter > 0.0 && metrics.jitter < 200.0, "{}", metrics.table());
 }
 
@@ -46,7 +61,12 @@ fn a_body_inside_furniture_is_counted() {
 #[test]
 fn a_usd_file_choreo_wrote_reads_back_to_the_same_motion() {
     let m = walk();
-    let take = choreo::export::Take { motion: &m, mesh: Some(choreo::body::mesh::BodyMesh::get()), scene: None, doc: String::new() };
+    let take = choreo::export::Take {
+        motion: &m,
+        mesh: Some(choreo::body::mesh::BodyMesh::get()),
+        scene: None,
+        doc: String::new(),
+    };
     let p = std::env::temp_dir().join(format!("choreo-metrics-{}.usda", std::process::id()));
     std::fs::write(&p, choreo::export::usd::write(&take)).unwrap();
     let back = choreo::data::usda::load(&p).unwrap();
@@ -61,5 +81,10 @@ fn a_usd_file_choreo_wrote_reads_back_to_the_same_motion() {
     }
     let not_ours = p.with_extension("other.usda");
     std::fs::write(&not_ours, "#usda 1.0\ndef Xform \"World\" {}\n").unwrap();
-    assert!(choreo::data::usda::load(&not_ours).unwrap_err().to_string().contains("not a choreo USD file"));
+    assert!(
+        choreo::data::usda::load(&not_ours)
+            .unwrap_err()
+            .to_string()
+            .contains("not a choreo USD file")
+    );
 }

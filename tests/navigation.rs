@@ -3,11 +3,11 @@
 
 use crate::common;
 use crate::room;
-use room::kenney_room;
 use choreo::nav::{self, Destination, Grid, NavConfig};
 use choreo::scene::surfaces::{SLAB_HIGH, SLAB_LOW};
-use choreo::scene::{geometry, Scene};
+use choreo::scene::{Scene, geometry};
 use glam::{Vec2, Vec3};
+use room::kenney_room;
 use std::time::Instant;
 
 /// Exact horizontal distance from `p` to blocking geometry: every triangle clipped to the
@@ -29,7 +29,11 @@ fn clearance(scene: &Scene, p: Vec3) -> f32 {
             // Edge-on walls project to segments.
             for k in 0..poly.len() {
                 let (a, b) = (poly[k], poly[(k + 1) % poly.len()]);
-                let c = geometry::closest_point_on_segment_2d(q, Vec2::new(a.x, a.z), Vec2::new(b.x, b.z));
+                let c = geometry::closest_point_on_segment_2d(
+                    q,
+                    Vec2::new(a.x, a.z),
+                    Vec2::new(b.x, b.z),
+                );
                 best = best.min(c.distance(q));
             }
         }
@@ -56,18 +60,27 @@ fn assert_path_is_free(scene: &Scene, grid: &Grid, points: &[Vec3]) {
         for k in 0..=n {
             let p = w[0].lerp(w[1], k as f32 / n as f32);
             let c = clearance(scene, p);
-            assert!(c >= r - 1e-3, "path point {p} is {c:.3} m from geometry (body radius {r}): {}", nearest_object(scene, p));
+            assert!(
+                c >= r - 1e-3,
+                "path point {p} is {c:.3} m from geometry (body radius {r}): {}",
+                nearest_object(scene, p)
+            );
         }
     }
 }
 
 /// The given point if it is walkable, else the centre of the nearest walkable cell.
 fn free_near(grid: &Grid, p: Vec3) -> Vec3 {
-    if grid.is_free(grid.cell_of(p)) { p } else { grid.center(nav::search::nearest_free(grid, p, 1.0).expect("walkable floor nearby")) }
+    if grid.is_free(grid.cell_of(p)) {
+        p
+    } else {
+        grid.center(nav::search::nearest_free(grid, p, 1.0).expect("walkable floor nearby"))
+    }
 }
 
 fn walk(scene: &Scene, grid: &Grid, from: Vec3, to: Vec3) -> nav::Walk {
-    nav::plan_walk(grid, scene, from, &[], &Destination::Point(to), |_, _| None).unwrap_or_else(|e| panic!("no path {from} -> {to}: {e:?}"))
+    nav::plan_walk(grid, scene, from, &[], &Destination::Point(to), |_, _| None)
+        .unwrap_or_else(|e| panic!("no path {from} -> {to}: {e:?}"))
 }
 
 #[test]
@@ -75,15 +88,31 @@ fn paths_across_the_small_house_keep_the_body_radius_from_everything() {
     let scene = choreo::scene::embedded::small_house(None).unwrap();
     let grid = Grid::build(&scene, NavConfig::default());
     // Living room, kitchen, bedroom, study corner, gym, entrance: file (x, y).
-    let places = [(3.0, -0.5), (7.8, -1.0), (-6.2, 0.2), (-8.0, -3.0), (3.3, 1.0), (5.8, -4.6), (-1.5, 2.0), (0.3, 4.7)];
-    let places: Vec<Vec3> = places.iter().map(|p| free_near(&grid, scene.floor_point(p.0, p.1))).collect();
+    let places = [
+        (3.0, -0.5),
+        (7.8, -1.0),
+        (-6.2, 0.2),
+        (-8.0, -3.0),
+        (3.3, 1.0),
+        (5.8, -4.6),
+        (-1.5, 2.0),
+        (0.3, 4.7),
+    ];
+    let places: Vec<Vec3> =
+        places.iter().map(|p| free_near(&grid, scene.floor_point(p.0, p.1))).collect();
     for (i, a) in places.iter().enumerate() {
         for b in &places[i + 1..] {
             let w = walk(&scene, &grid, *a, *b);
             assert_path_is_free(&scene, &grid, &w.route.points);
             // At its target, or a few centimetres off it where that gives the hands room.
             let off = w.end.distance(*b);
-            assert!(off == 0.0 || (off <= nav::search::STANDING_NUDGE + 1e-4 && grid.clearance_at(w.end) >= grid.config.standing_clearance), "the walk to {b} ends at {}", w.end);
+            assert!(
+                off == 0.0
+                    || (off <= nav::search::STANDING_NUDGE + 1e-4
+                        && grid.clearance_at(w.end) >= grid.config.standing_clearance),
+                "the walk to {b} ends at {}",
+                w.end
+            );
         }
     }
 }
@@ -95,16 +124,29 @@ fn a_walk_to_a_point_beside_a_wall_ends_a_few_centimetres_off_it_where_the_hands
     let from = free_near(&grid, scene.floor_point(3.0, -0.5));
     let need = grid.config.standing_clearance;
     // Walkable points where the shoulders fit but the hands would not: every 40th such cell.
-    let tight: Vec<Vec3> = grid.free_cells().filter(|c| grid.clearance_of(*c) < need).map(|c| grid.center(c)).step_by(40).collect();
+    let tight: Vec<Vec3> = grid
+        .free_cells()
+        .filter(|c| grid.clearance_of(*c) < need)
+        .map(|c| grid.center(c))
+        .step_by(40)
+        .collect();
     assert!(tight.len() > 10, "the house has tight spots ({})", tight.len());
     let mut moved = 0;
     for to in tight {
-        let Ok(w) = nav::plan_walk(&grid, &scene, from, &[], &Destination::Point(to), |_, _| None) else { continue };
+        let Ok(w) = nav::plan_walk(&grid, &scene, from, &[], &Destination::Point(to), |_, _| None)
+        else {
+            continue;
+        };
         let off = w.end.distance(to);
         assert!(off <= nav::search::STANDING_NUDGE + 1e-4, "{to}: the end moved {off:.3} m");
         if off > 0.0 {
             moved += 1;
-            assert!(clearance(&scene, w.end) >= need - 1e-3, "{to}: moved to {} with {:.3} m of room", w.end, clearance(&scene, w.end));
+            assert!(
+                clearance(&scene, w.end) >= need - 1e-3,
+                "{to}: moved to {} with {:.3} m of room",
+                w.end,
+                clearance(&scene, w.end)
+            );
         }
         assert_path_is_free(&scene, &grid, &w.route.points);
     }
@@ -116,11 +158,29 @@ fn walking_to_an_object_ends_within_reach_of_it_on_free_floor() {
     let scene = choreo::scene::embedded::small_house(None).unwrap();
     let grid = Grid::build(&scene, NavConfig::default());
     let from = scene.floor_point(3.0, -0.5);
-    for name in ["SofaC_01_001", "Refrigerator_01_001", "Bed_01_001", "Wardrobe_01_001", "KitchenTable_01_001"] {
+    for name in [
+        "SofaC_01_001",
+        "Refrigerator_01_001",
+        "Bed_01_001",
+        "Wardrobe_01_001",
+        "KitchenTable_01_001",
+    ] {
         let o = scene.object(name).unwrap();
-        let w = nav::plan_walk(&grid, &scene, from, &[], &Destination::NearObjects { objects: vec![o], reach: 0.6 }, |_, _| None).unwrap();
+        let w = nav::plan_walk(
+            &grid,
+            &scene,
+            from,
+            &[],
+            &Destination::NearObjects { objects: vec![o], reach: 0.6 },
+            |_, _| None,
+        )
+        .unwrap();
         assert_eq!(w.reached, Some(o));
-        assert!(scene.distance_to_object(o, w.end) <= 0.6 + 1e-3, "{name}: ends {} m away", scene.distance_to_object(o, w.end));
+        assert!(
+            scene.distance_to_object(o, w.end) <= 0.6 + 1e-3,
+            "{name}: ends {} m away",
+            scene.distance_to_object(o, w.end)
+        );
         assert_path_is_free(&scene, &grid, &w.route.points);
     }
 }
@@ -153,7 +213,8 @@ fn paths_in_a_room_built_from_kenney_furniture_stay_free() {
     let grid = Grid::build(&scene, NavConfig::default());
     // From the dining side, through the doorway, to the lounge side and back to the fridge.
     let places = [(-3.0, 1.5), (-2.5, -1.2), (2.0, -1.5), (3.0, 1.2), (0.0, 2.2)];
-    let places: Vec<Vec3> = places.iter().map(|p| free_near(&grid, scene.floor_point(p.0, p.1))).collect();
+    let places: Vec<Vec3> =
+        places.iter().map(|p| free_near(&grid, scene.floor_point(p.0, p.1))).collect();
     for (i, a) in places.iter().enumerate() {
         for b in &places[i + 1..] {
             let w = walk(&scene, &grid, *a, *b);
@@ -178,7 +239,11 @@ fn a_script_runs_on_the_kenney_room_with_its_furniture_names() {
 }
 
 fn tempdir() -> std::path::PathBuf {
-    let d = std::env::temp_dir().join(format!("choreo-test-{}-{:?}", std::process::id(), std::thread::current().id()));
+    let d = std::env::temp_dir().join(format!(
+        "choreo-test-{}-{:?}",
+        std::process::id(),
+        std::thread::current().id()
+    ));
     std::fs::create_dir_all(&d).unwrap();
     d
 }

@@ -18,7 +18,16 @@ fn fixture_poses() -> PoseSet {
 }
 
 fn opts(dir: &Path) -> Options {
-    Options { config: PriorConfig::TINY, steps: 0, batch: 64, lr: 3e-3, dir: dir.to_path_buf(), checkpoint_every: 5, seed: 3, kl_weight: 0.05 }
+    Options {
+        config: PriorConfig::TINY,
+        steps: 0,
+        batch: 64,
+        lr: 3e-3,
+        dir: dir.to_path_buf(),
+        checkpoint_every: 5,
+        seed: 3,
+        kl_weight: 0.05,
+    }
 }
 
 #[test]
@@ -34,21 +43,35 @@ fn a_prior_training_step_reaches_every_parameter_and_steps_lower_the_loss() {
         t.step(&set).unwrap();
     }
     let after = t.validate(&set, 10_000).unwrap();
-    assert!(after.loss < before.loss * 0.7, "validation loss {:.4} → {:.4}", before.loss, after.loss);
-    assert!(after.joint_error_cm < before.joint_error_cm, "joint error {:.2} → {:.2} cm", before.joint_error_cm, after.joint_error_cm);
+    assert!(
+        after.loss < before.loss * 0.7,
+        "validation loss {:.4} → {:.4}",
+        before.loss,
+        after.loss
+    );
+    assert!(
+        after.joint_error_cm < before.joint_error_cm,
+        "joint error {:.2} → {:.2} cm",
+        before.joint_error_cm,
+        after.joint_error_cm
+    );
 
     t.checkpoint(&dir).unwrap();
     let mut resumed = Trainer::new(&opts(&dir), &set).unwrap();
     assert_eq!(resumed.state.step, t.state.step);
     let again = resumed.validate(&set, 10_000).unwrap();
-    assert!((again.loss - after.loss).abs() < 1e-4 * after.loss.abs().max(1.0), "{again:?} vs {after:?}");
+    assert!(
+        (again.loss - after.loss).abs() < 1e-4 * after.loss.abs().max(1.0),
+        "{again:?} vs {after:?}"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
 fn the_pose_cache_survives_saving() {
     let set = fixture_poses();
-    let path = std::env::temp_dir().join(format!("choreo-poses-{}.safetensors", std::process::id()));
+    let path =
+        std::env::temp_dir().join(format!("choreo-poses-{}.safetensors", std::process::id()));
     set.save(&path).unwrap();
     let back = PoseSet::load(&path).unwrap();
     assert_eq!(back.poses, set.poses);

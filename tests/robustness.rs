@@ -2,7 +2,7 @@
 //! all end in a plan or in diagnostics.
 
 use crate::common;
-use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::panic::{AssertUnwindSafe, catch_unwind};
 
 /// A small deterministic generator (xorshift), so failures reproduce.
 struct Rng(u64);
@@ -28,10 +28,70 @@ const CORPUS: &[&str] = &[
 ];
 
 const PIECES: &[&str] = &[
-    "walk_to", "grab", "sit", "on", "at", "with", "hand", "left", "for", "pose", "start", "facing", "via", "wait", "seed", "use",
-    "alias", "scene", "action", "stand", "up", "lean", "couch", "shelf", "table", "ChairA_01_001", "here", "forward", "(", ")", "{", "}",
-    ",", ";", ":", "+", "-", "*", "/", "1.4m", "3s", "0", "99999999999999999999", "1e9", "-0.5", "\"x\"", "#", "\n", "<", ">", "[", "]",
-    "==", ".", "seat", "left_foot", "pelvis", "right_hand", "\u{e9}", "\u{1F600}", "\t", "nan", "inf", "0.0000001mm",
+    "walk_to",
+    "grab",
+    "sit",
+    "on",
+    "at",
+    "with",
+    "hand",
+    "left",
+    "for",
+    "pose",
+    "start",
+    "facing",
+    "via",
+    "wait",
+    "seed",
+    "use",
+    "alias",
+    "scene",
+    "action",
+    "stand",
+    "up",
+    "lean",
+    "couch",
+    "shelf",
+    "table",
+    "ChairA_01_001",
+    "here",
+    "forward",
+    "(",
+    ")",
+    "{",
+    "}",
+    ",",
+    ";",
+    ":",
+    "+",
+    "-",
+    "*",
+    "/",
+    "1.4m",
+    "3s",
+    "0",
+    "99999999999999999999",
+    "1e9",
+    "-0.5",
+    "\"x\"",
+    "#",
+    "\n",
+    "<",
+    ">",
+    "[",
+    "]",
+    "==",
+    ".",
+    "seat",
+    "left_foot",
+    "pelvis",
+    "right_hand",
+    "\u{e9}",
+    "\u{1F600}",
+    "\t",
+    "nan",
+    "inf",
+    "0.0000001mm",
 ];
 
 fn compile_without_panic(script: &str) {
@@ -121,7 +181,12 @@ fn random_bytes_as_scenes_and_sidecars_give_errors_not_panics() {
         }
         let r = catch_unwind(|| {
             let opts = choreo::lang::Options { scene: Some(obj.clone()), ..Default::default() };
-            crate::common::anchored(choreo::lang::compile_source("t.choreo", "walk_to (0.5, 0.5)\nsit on a".into(), None, &opts))
+            crate::common::anchored(choreo::lang::compile_source(
+                "t.choreo",
+                "walk_to (0.5, 0.5)\nsit on a".into(),
+                None,
+                &opts,
+            ))
         });
         assert!(r.is_ok(), "panic on scene {k}");
     }
@@ -129,7 +194,13 @@ fn random_bytes_as_scenes_and_sidecars_give_errors_not_panics() {
 
 #[test]
 fn deep_nesting_is_refused_before_it_can_exhaust_the_stack() {
-    let nested = |n: usize| format!("pose at (1, 2) {{ pelvis: {}here{} + (0, 0.88, 0) }}", "(".repeat(n), ")".repeat(n));
+    let nested = |n: usize| {
+        format!(
+            "pose at (1, 2) {{ pelvis: {}here{} + (0, 0.88, 0) }}",
+            "(".repeat(n),
+            ")".repeat(n)
+        )
+    };
     // Test threads have 2 MiB stacks: the accepted depth must fit in one.
     let out = common::compile(&nested(choreo::lang::parse::MAX_NESTING - 1));
     assert!(!out.has_errors(), "{:?}", out.diagnostics);

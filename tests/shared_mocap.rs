@@ -5,7 +5,9 @@ use std::path::Path;
 
 fn shared() -> Option<&'static Path> {
     let p = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/mocap"));
-    if p.exists() { Some(p) } else {
+    if p.exists() {
+        Some(p)
+    } else {
         eprintln!("skipped: {} not found (this test needs the project's shared data)", p.display());
         None
     }
@@ -28,7 +30,9 @@ fn every_shared_clip_retargets_and_walks_gain_at_most_0_2_cm_per_frame_of_skate(
         // Limbs follow the source exactly; only bones whose placement differs between
         // skeletons (hips, collars, first spine bone) may deviate.
         for (joint, e) in &r.bone_error_deg {
-            if !["left_hip", "right_hip", "left_collar", "right_collar", "spine1"].contains(&joint.as_str()) {
+            if !["left_hip", "right_hip", "left_collar", "right_collar", "spine1"]
+                .contains(&joint.as_str())
+            {
                 assert!(*e < 1.0, "{}: {joint} bone off by {e:.2}°", r.path);
             }
         }

@@ -2,8 +2,8 @@
 //! beside its line comes out of the pass with no joint in the crate, the whole body moved
 //! aside a few centimetres and back, smoothly, and every rotation exactly as it was.
 
-use choreo::body::{Skeleton, JOINTS};
-use choreo::engine::sidestep::{sidestep, Sidestep};
+use choreo::body::{JOINTS, Skeleton};
+use choreo::engine::sidestep::{Sidestep, sidestep};
 use choreo::motion::Motion;
 use choreo::nav::Grid;
 use glam::Vec3;
@@ -31,12 +31,17 @@ fn a_crate_the_knee_hits(m: &Motion) -> Grid {
     let middle = first.lerp(last, 0.5);
     let near_middle = |p: &[Vec3; JOINTS]| (p[0] - middle).dot(along).abs() < 0.3;
     let legs = [1, 4, 7, 10];
-    let reach = positions.iter().filter(|p| near_middle(p)).flat_map(|p| legs.map(|j| (p[j] - first).dot(left))).fold(f32::MIN, f32::max);
+    let reach = positions
+        .iter()
+        .filter(|p| near_middle(p))
+        .flat_map(|p| legs.map(|j| (p[j] - first).dot(left)))
+        .fold(f32::MIN, f32::max);
     crate_beside(middle - along * 0.3 + left * (reach - 0.05), along * 0.6, left * 0.5, 0.55)
 }
 
 #[test]
-fn a_knee_that_passes_through_furniture_is_moved_aside_with_the_whole_body_just_enough_to_miss_it() {
+fn a_knee_that_passes_through_furniture_is_moved_aside_with_the_whole_body_just_enough_to_miss_it()
+{
     let m = a_walk();
     let grid = a_crate_the_knee_hits(&m);
     let before = frames_inside(&m, &grid);
@@ -57,7 +62,11 @@ fn a_knee_that_passes_through_furniture_is_moved_aside_with_the_whole_body_just_
     assert_eq!(moved.root[m.len() - 1], m.root[m.len() - 1]);
 
     // The move eases in and out: never faster than a slow sidestep, 0.5 m/s.
-    let fastest = (1..m.len()).map(|f| ((moved.root[f] - m.root[f]) - (moved.root[f - 1] - m.root[f - 1])).length() * m.fps).fold(0.0, f32::max);
+    let fastest = (1..m.len())
+        .map(|f| {
+            ((moved.root[f] - m.root[f]) - (moved.root[f - 1] - m.root[f - 1])).length() * m.fps
+        })
+        .fold(0.0, f32::max);
     assert!(fastest < 0.5, "moved aside at {fastest:.2} m/s");
 }
 
@@ -80,4 +89,3 @@ fn in_open_space_the_pass_changes_nothing() {
     assert_eq!(report.frames_before, 0);
     assert_eq!(moved.root, m.root);
 }
-

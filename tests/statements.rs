@@ -2,8 +2,8 @@
 //! plan with the keypoints its heuristic promises.
 
 use crate::common;
-use common::*;
 use choreo::plan::Step;
+use common::*;
 use glam::Vec3;
 
 fn kp(act: &choreo::plan::Act, joint: &str) -> Vec3 {
@@ -24,12 +24,21 @@ fn start_at_a_point_just_off_a_wall_moves_a_few_centimetres_to_give_the_hands_ro
     let grid = choreo::nav::Grid::build(&scene, choreo::nav::NavConfig::default());
     let need = grid.config.standing_clearance;
     // A walkable point where the shoulders fit but the hands would not, with room nearby.
-    let tight = grid.free_cells().map(|c| grid.center(c)).find(|p| grid.clearance_at(*p) < need && choreo::nav::search::standing_spot(&grid, *p) != *p).expect("a tight spot");
+    let tight = grid
+        .free_cells()
+        .map(|c| grid.center(c))
+        .find(|p| {
+            grid.clearance_at(*p) < need && choreo::nav::search::standing_spot(&grid, *p) != *p
+        })
+        .expect("a tight spot");
     // The house is Z-up: world (x, z) is file (x, -z).
     let (plan, _) = compile_plan(&format!("start at ({}, {})\nwait 1s", tight.x, -tight.z));
     let start = v(plan.start.position);
     let moved = start.distance(tight);
-    assert!(moved > 0.0 && moved <= choreo::nav::search::STANDING_NUDGE + 1e-3, "moved {moved:.3} m");
+    assert!(
+        moved > 0.0 && moved <= choreo::nav::search::STANDING_NUDGE + 1e-3,
+        "moved {moved:.3} m"
+    );
     assert!(grid.clearance_at(start) >= need, "{:.3} m of room", grid.clearance_at(start));
 }
 
@@ -46,7 +55,11 @@ fn start_at_an_object_starts_on_free_floor_next_to_it() {
 fn walk_to_a_category_goes_to_the_nearest_reachable_instance_through_synonyms() {
     let (plan, scene) = compile_plan("walk_to shelf");
     let w = &walks(&plan)[0];
-    assert_eq!(w.target.as_deref(), Some("ShoeRack_01_001"), "shelf <= rack by the stdlib's aliases");
+    assert_eq!(
+        w.target.as_deref(),
+        Some("ShoeRack_01_001"),
+        "shelf <= rack by the stdlib's aliases"
+    );
     let o = scene.object("ShoeRack_01_001").unwrap();
     assert!(scene.distance_to_object(o, v(w.to)) <= 0.6 + 0.05);
     assert_eq!(w.path.first(), Some(&plan.start.position));
@@ -59,7 +72,11 @@ fn walk_to_an_instance_name_passes_its_via_points() {
     let w = &walks(&plan)[0];
     assert_eq!(w.target.as_deref(), Some("ShoeRack_01_001"));
     for via in [Vec3::new(3.0, 0.0, 2.0), Vec3::new(4.5, 0.0, 3.5)] {
-        assert!(w.path.iter().any(|p| v(*p).distance(via) < 0.06), "path {:?} misses {via}", w.path);
+        assert!(
+            w.path.iter().any(|p| v(*p).distance(via) < 0.06),
+            "path {:?} misses {via}",
+            w.path
+        );
     }
 }
 
@@ -161,7 +178,11 @@ fn sit_faces_away_from_the_backrest() {
         }
     }
     let back = back / n;
-    assert!((back - pelvis.with_y(0.0)).dot(v(a.facing)) < 0.0, "facing {:?} points at the backrest", a.facing);
+    assert!(
+        (back - pelvis.with_y(0.0)).dot(v(a.facing)) < 0.0,
+        "facing {:?} points at the backrest",
+        a.facing
+    );
 }
 
 #[test]
@@ -198,10 +219,13 @@ fn stand_up_after_sitting_puts_the_pelvis_at_standing_height() {
 #[test]
 fn wait_is_a_step_of_its_own() {
     let (plan, _) = compile_plan("wait 1.5s\nwait 250ms");
-    assert_eq!(plan.steps, vec![
-        Step::Wait(choreo::plan::Wait { line: 1, duration: 1.5 }),
-        Step::Wait(choreo::plan::Wait { line: 2, duration: 0.25 }),
-    ]);
+    assert_eq!(
+        plan.steps,
+        vec![
+            Step::Wait(choreo::plan::Wait { line: 1, duration: 1.5 }),
+            Step::Wait(choreo::plan::Wait { line: 2, duration: 0.25 }),
+        ]
+    );
 }
 
 #[test]
@@ -214,8 +238,13 @@ fn pose_places_raw_keypoints_in_the_standing_frame() {
     let here = v(a.stand);
     let f = v(a.facing);
     let right = f.cross(Vec3::Y);
-    assert!((kp(a, "right_hand").y - 1.9).abs() < 1e-3, "1.9 m above the floor whatever the up axis");
-    assert!((kp(a, "right_hand") - (here + right * 0.3 + Vec3::Y * 1.9 + f * 0.25)).length() < 2e-3);
+    assert!(
+        (kp(a, "right_hand").y - 1.9).abs() < 1e-3,
+        "1.9 m above the floor whatever the up axis"
+    );
+    assert!(
+        (kp(a, "right_hand") - (here + right * 0.3 + Vec3::Y * 1.9 + f * 0.25)).length() < 2e-3
+    );
     assert!((kp(a, "left_foot") - (here - right * 0.12)).length() < 2e-3);
 }
 
@@ -236,14 +265,17 @@ fn seed_is_recorded_in_the_plan() {
 
 #[test]
 fn semicolons_and_comments_separate_statements() {
-    let (plan, _) = compile_plan("walk_to shelf; grab at 1.4m # take the box\n# a comment line\nsit on couch for 3s");
+    let (plan, _) = compile_plan(
+        "walk_to shelf; grab at 1.4m # take the box\n# a comment line\nsit on couch for 3s",
+    );
     assert_eq!(acts(&plan).len(), 2);
     assert_eq!(acts(&plan)[1].line, 3);
 }
 
 #[test]
 fn the_plan_round_trips_through_ron() {
-    let (plan, _) = compile_plan("walk_to shelf\ngrab at 1.4m\nsit on couch for 3s\nstand up\nwait 1s");
+    let (plan, _) =
+        compile_plan("walk_to shelf\ngrab at 1.4m\nsit on couch for 3s\nstand up\nwait 1s");
     let text = plan.to_ron();
     assert_eq!(PlanT::from_ron(&text).unwrap(), plan);
     assert!(text.contains("Act(") && text.contains("keypoints"));

@@ -9,7 +9,7 @@
 //! 2 s is not in the seed or the anchor, and there the shipped network is worse than
 //! interpolation (18.70 cm against 15.22); the test keeps it from getting worse still.
 
-use choreo::body::{Skeleton, JOINTS};
+use choreo::body::{JOINTS, Skeleton};
 use choreo::engine::transition::TransModel;
 use choreo::motion::Motion;
 use std::path::Path;
@@ -17,7 +17,11 @@ use std::path::Path;
 fn mean_joint_error(a: &Motion, b: &Motion) -> f32 {
     let s = Skeleton::get();
     let (pa, pb) = (a.positions(s), b.positions(s));
-    let total: f32 = pa.iter().zip(&pb).map(|(x, y)| (0..JOINTS).map(|j| x[j].distance(y[j])).sum::<f32>()).sum();
+    let total: f32 = pa
+        .iter()
+        .zip(&pb)
+        .map(|(x, y)| (0..JOINTS).map(|j| x[j].distance(y[j])).sum::<f32>())
+        .sum();
     total / (pa.len() * JOINTS) as f32
 }
 
@@ -32,9 +36,17 @@ fn recovery(clip: &str) -> (f32, f32) {
     assert!(m.len() >= c.frames, "{clip} has {} frames", m.len());
     let (mut net, mut linear, mut windows) = (0.0, 0.0, 0);
     for start in (0..=m.len() - c.frames).step_by(5) {
-        let seed = Motion { fps: m.fps, root: m.root[start..start + c.seed].to_vec(), rotations: m.rotations[start..start + c.seed].to_vec() };
+        let seed = Motion {
+            fps: m.fps,
+            root: m.root[start..start + c.seed].to_vec(),
+            rotations: m.rotations[start..start + c.seed].to_vec(),
+        };
         let anchor = start + c.frames - 1;
-        let truth = Motion { fps: m.fps, root: m.root[start + c.seed..anchor].to_vec(), rotations: m.rotations[start + c.seed..anchor].to_vec() };
+        let truth = Motion {
+            fps: m.fps,
+            root: m.root[start + c.seed..anchor].to_vec(),
+            rotations: m.rotations[start + c.seed..anchor].to_vec(),
+        };
         let mut out = model.transition(&seed, m.root[anchor], &m.rotations[anchor]).unwrap();
         assert_eq!(out.len(), infilled + 1, "the infilled frames, then the anchor");
         out.root.pop();
@@ -44,14 +56,21 @@ fn recovery(clip: &str) -> (f32, f32) {
         let mut lerp = Motion::new(m.fps);
         for i in 1..=infilled {
             let t = i as f32 / (infilled + 1) as f32;
-            lerp.push(r0.lerp(m.root[anchor], t), std::array::from_fn(|j| q0[j].slerp(m.rotations[anchor][j], t)));
+            lerp.push(
+                r0.lerp(m.root[anchor], t),
+                std::array::from_fn(|j| q0[j].slerp(m.rotations[anchor][j], t)),
+            );
         }
         net += mean_joint_error(&out, &truth);
         linear += mean_joint_error(&lerp, &truth);
         windows += 1;
     }
     let (net, linear) = (net / windows as f32, linear / windows as f32);
-    println!("{clip}, {windows} windows: TransNet {:.2} cm, linear interpolation {:.2} cm per joint", net * 100.0, linear * 100.0);
+    println!(
+        "{clip}, {windows} windows: TransNet {:.2} cm, linear interpolation {:.2} cm per joint",
+        net * 100.0,
+        linear * 100.0
+    );
     (net, linear)
 }
 

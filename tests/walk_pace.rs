@@ -3,14 +3,16 @@
 //! again (`WalkParams::pace_floor`) instead of shuffling on. Measured on the raw generated
 //! frames, before smoothing or the contact pass.
 
-use choreo::engine::walk::{follow, place_seed, seed_walk, WalkModel, WalkParams};
+use choreo::engine::walk::{WalkModel, WalkParams, follow, place_seed, seed_walk};
 use choreo::motion::Motion;
 use choreo::nav::Goal;
 use glam::Vec3;
 
 /// Goals every metre along +Z, to `metres`.
 fn straight(metres: usize) -> Vec<Goal> {
-    (1..=metres).map(|i| Goal { position: Vec3::new(0.0, 0.0, i as f32), tangent: Vec3::Z }).collect()
+    (1..=metres)
+        .map(|i| Goal { position: Vec3::new(0.0, 0.0, i as f32), tangent: Vec3::Z })
+        .collect()
 }
 
 /// Horizontal metres per second between two frames.
@@ -57,7 +59,10 @@ fn a_long_straight_walk_keeps_its_pace_to_the_end() {
     let (m, reached) = follow(&model, &seed, &goals, WalkParams::default()).unwrap();
     assert_eq!(reached, goals.len());
     let (first, last) = (pace(&m, 0, 300), pace(&m, m.len() - 330, m.len() - 30));
-    assert!(first > 1.1 && last > 1.1, "{first:.2} m/s in the first 10 s, {last:.2} in the last 10 s before the end");
+    assert!(
+        first > 1.1 && last > 1.1,
+        "{first:.2} m/s in the first 10 s, {last:.2} in the last 10 s before the end"
+    );
 }
 
 #[test]
@@ -70,7 +75,8 @@ fn round_a_corner_the_walk_keeps_close_to_the_path_and_ends_on_its_goal() {
     let widest = |params: WalkParams| {
         let (m, reached) = follow(&model, &seed, &goals, params).unwrap();
         assert_eq!(reached, goals.len());
-        let widest = m.root.iter().map(|r| choreo::eval::distance_to_path(*r, &path)).fold(0.0, f32::max);
+        let widest =
+            m.root.iter().map(|r| choreo::eval::distance_to_path(*r, &path)).fold(0.0, f32::max);
         (widest, m.root.last().unwrap().with_y(0.0).distance(path[2]))
     };
     let (steered, end) = widest(WalkParams::default());
@@ -79,7 +85,10 @@ fn round_a_corner_the_walk_keeps_close_to_the_path_and_ends_on_its_goal() {
     // Measured: 0.35 m steered, 0.39 m not. WalkNet turns at most ~50°/s, so a right angle
     // at walking pace is an arc of a metre or more whichever way it is aimed.
     assert!(steered < 0.4, "{steered:.2} m off the path at most");
-    assert!(steered < unsteered, "steered through 0.75 m: {steered:.2} m; aimed at 1.5 m: {unsteered:.2} m");
+    assert!(
+        steered < unsteered,
+        "steered through 0.75 m: {steered:.2} m; aimed at 1.5 m: {unsteered:.2} m"
+    );
     // WalkNet's own walk ends on the frame nearest the goal; the engine bends it onto it.
     assert!(own_end < 0.1, "WalkNet's walk ends {own_end:.3} m from its goal");
     assert!(end < 1e-3, "the walk ends {end:.4} m from its goal");
@@ -101,7 +110,8 @@ fn the_contact_pass_pins_planted_feet_without_dragging_the_legs() {
     let locked = choreo::engine::contact::lock_feet(&m, 0.0, lock);
     let skel = choreo::body::Skeleton::get();
     let (a, b) = (m.positions(skel), locked.positions(skel));
-    let moved: Vec<f32> = a.iter().zip(&b).flat_map(|(p, q)| [7, 8].map(|j| p[j].distance(q[j]))).collect();
+    let moved: Vec<f32> =
+        a.iter().zip(&b).flat_map(|(p, q)| [7, 8].map(|j| p[j].distance(q[j]))).collect();
     let mean = moved.iter().sum::<f32>() / moved.len() as f32;
     let most = moved.iter().copied().fold(0.0, f32::max);
     // Contacts found by toe height alone ran across whole steps and moved the ankles by
@@ -121,14 +131,25 @@ fn the_contact_pass_lifts_swinging_toes_off_the_floor_as_real_feet_leave_it() {
     // Toe-tip heights of the frames whose toe tip moves faster than 2 m/s (7 cm a frame).
     let swinging = |m: &Motion| -> Vec<f32> {
         let t = choreo::eval::vertex_track(m, mesh, skel, tip);
-        t.windows(2).filter(|w| (w[1] - w[0]).with_y(0.0).length() * 30.0 > 2.0).map(|w| w[1].y).collect()
+        t.windows(2)
+            .filter(|w| (w[1] - w[0]).with_y(0.0).length() * 30.0 > 2.0)
+            .map(|w| w[1].y)
+            .collect()
     };
     let low = |h: &[f32]| h.iter().filter(|y| **y < 0.02).count() as f32 / h.len() as f32;
-    let unlifted = swinging(&choreo::engine::contact::lock_feet(&m, 0.0, choreo::engine::contact::FootLock { swing_lift: false, ..lock }));
+    let unlifted = swinging(&choreo::engine::contact::lock_feet(
+        &m,
+        0.0,
+        choreo::engine::contact::FootLock { swing_lift: false, ..lock },
+    ));
     let lifted = swinging(&choreo::engine::contact::lock_feet(&m, 0.0, lock));
     // Measured on this straight walk: 14 % of these frames have the toe tip under 2 cm (on a
     // circle, more); in real walking 11 % of frames this fast are within 2.5 cm.
-    assert!(low(&unlifted) > 0.1, "WalkNet's toes skim the floor: {:.0} % under 2 cm", 100.0 * low(&unlifted));
+    assert!(
+        low(&unlifted) > 0.1,
+        "WalkNet's toes skim the floor: {:.0} % under 2 cm",
+        100.0 * low(&unlifted)
+    );
     assert!(low(&lifted) < 0.02, "lifted, {:.0} % are under 2 cm", 100.0 * low(&lifted));
     assert!(lifted.iter().all(|y| *y > -1e-3), "no swinging toe goes through the floor");
 }

@@ -21,7 +21,20 @@ fn fixture_dataset() -> dataset::Dataset {
 }
 
 fn opts(dir: &Path) -> Options {
-    Options { config: WalkNetConfig::TINY, steps: 0, batch: 8, lr: 1e-3, dir: dir.to_path_buf(), checkpoint_every: 5, validate_every: 5, seed: 3, input_noise: 0.0, rollout: 0, foot_weight: 0.0, contact_weight: 0.0 }
+    Options {
+        config: WalkNetConfig::TINY,
+        steps: 0,
+        batch: 8,
+        lr: 1e-3,
+        dir: dir.to_path_buf(),
+        checkpoint_every: 5,
+        validate_every: 5,
+        seed: 3,
+        input_noise: 0.0,
+        rollout: 0,
+        foot_weight: 0.0,
+        contact_weight: 0.0,
+    }
 }
 
 #[test]
@@ -59,40 +72,70 @@ fn training_on_its_own_rollouts_reaches_every_parameter_and_lowers_the_rollout_l
     let mut t = Trainer::new(&Options { rollout: 4, ..opts(&dir) }, &ds).unwrap();
     let before = t.validate_rollout(&ds).unwrap();
     let (_, touched) = t.step(&ds).unwrap();
-    assert_eq!(touched, t.adam.var_count(), "the rolled-out frames carry no gradient, the loss on what follows does");
+    assert_eq!(
+        touched,
+        t.adam.var_count(),
+        "the rolled-out frames carry no gradient, the loss on what follows does"
+    );
     for _ in 0..80 {
         t.step(&ds).unwrap();
     }
     let after = t.validate_rollout(&ds).unwrap();
-    assert!(after < before * 0.8, "validation loss after {} own frames {before:.4} → {after:.4}", choreo::train::walknet::VALIDATION_ROLLOUT);
+    assert!(
+        after < before * 0.8,
+        "validation loss after {} own frames {before:.4} → {after:.4}",
+        choreo::train::walknet::VALIDATION_ROLLOUT
+    );
     t.checkpoint(&dir).unwrap();
-    let state: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("state.json")).unwrap()).unwrap();
+    let state: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("state.json")).unwrap()).unwrap();
     assert_eq!(state["rollout"], 4, "the checkpoint records how it was trained");
     let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
-fn the_foot_terms_reach_every_parameter_and_keep_planted_feet_stiller_than_the_feature_loss_alone() {
+fn the_foot_terms_reach_every_parameter_and_keep_planted_feet_stiller_than_the_feature_loss_alone()
+{
     let mut ds = fixture_dataset();
     ds.validation = vec![false, true];
     let slide_after = |foot: bool| {
-        let dir = std::env::temp_dir().join(format!("choreo-walknet-feet-{foot}-{}", std::process::id()));
+        let dir =
+            std::env::temp_dir().join(format!("choreo-walknet-feet-{foot}-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&dir);
-        let o = if foot { Options { foot_weight: 1.0, contact_weight: 5.0, ..opts(&dir) } } else { opts(&dir) };
+        let o = if foot {
+            Options { foot_weight: 1.0, contact_weight: 5.0, ..opts(&dir) }
+        } else {
+            opts(&dir)
+        };
         let mut t = Trainer::new(&o, &ds).unwrap();
         let (_, touched) = t.step(&ds).unwrap();
-        assert_eq!(touched, t.adam.var_count(), "every parameter receives a gradient (foot terms {foot})");
+        assert_eq!(
+            touched,
+            t.adam.var_count(),
+            "every parameter receives a gradient (foot terms {foot})"
+        );
         for _ in 0..80 {
             t.step(&ds).unwrap();
         }
         let slide = t.validate_planted_slide(&ds).unwrap();
         t.checkpoint(&dir).unwrap();
-        let state: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("state.json")).unwrap()).unwrap();
-        assert_eq!(state["contact_weight"], if foot { 5.0 } else { 0.0 }, "the checkpoint records the loss it trained with");
+        let state: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(dir.join("state.json")).unwrap())
+                .unwrap();
+        assert_eq!(
+            state["contact_weight"],
+            if foot { 5.0 } else { 0.0 },
+            "the checkpoint records the loss it trained with"
+        );
         let _ = std::fs::remove_dir_all(&dir);
         slide
     };
     let (plain, with_feet) = (slide_after(false), slide_after(true));
-    eprintln!("planted feet slide: {plain:.2} cm (feature loss), {with_feet:.2} cm (with the foot terms)");
-    assert!(with_feet < plain * 0.9, "planted feet slide {plain:.2} cm with the feature loss alone, {with_feet:.2} cm with the foot terms");
+    eprintln!(
+        "planted feet slide: {plain:.2} cm (feature loss), {with_feet:.2} cm (with the foot terms)"
+    );
+    assert!(
+        with_feet < plain * 0.9,
+        "planted feet slide {plain:.2} cm with the feature loss alone, {with_feet:.2} cm with the foot terms"
+    );
 }

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The project's test command (README): sets up what the tests need on a fresh machine, then
-# runs the whole suite in release mode (a debug build of the later neural stages is ~50×
+# checks formatting and clippy, then runs the whole suite in release mode (a debug build of the later neural stages is ~50×
 # slower). Needs: a Rust toolchain, Python 3 with venv, and access to crates.io and PyPI.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -20,5 +20,9 @@ if ! command -v chromium >/dev/null; then
 fi
 export CHOREO_CHROMIUM="$(command -v chromium)"
 
+# Formatting and lints first: they fail in seconds, and clippy also type-checks `lab/`, which
+# nothing else builds.
+cargo fmt --all --check
+cargo clippy --release --locked --workspace --all-targets -- -D warnings
 cargo build --release --locked --all-targets
 cargo test --release --locked "$@"

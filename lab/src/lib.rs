@@ -10,14 +10,18 @@ use choreo::lang::Output;
 
 /// `out` with its anchor poses solved by the shipped prior, as `choreo run` does.
 pub fn anchored(mut out: Output) -> Output {
-    choreo::anchors::solve(&mut out, choreo::ik::AnchorSolver::shipped().expect("the shipped prior loads"));
+    choreo::anchors::solve(
+        &mut out,
+        choreo::ik::AnchorSolver::shipped().expect("the shipped prior loads"),
+    );
     out
 }
 
 /// The engine's parameters: the RON file `ENGINE` names, else the defaults.
 pub fn engine() -> EngineParams {
     match std::env::var("ENGINE") {
-        Ok(path) => EngineParams::load(std::path::Path::new(&path)).unwrap_or_else(|e| panic!("ENGINE: {e}")),
+        Ok(path) => EngineParams::load(std::path::Path::new(&path))
+            .unwrap_or_else(|e| panic!("ENGINE: {e}")),
         Err(_) => EngineParams::default(),
     }
 }

@@ -12,12 +12,12 @@
 //! facing +Z, keypoints to the millimetre: a pose does not depend on where in the room it is
 //! taken, and scripts repeat their actions (`sit on couch` twice costs one solve).
 
+use crate::body::JOINTS;
 use crate::body::joints::JOINT_NAMES;
 use crate::body::limits::Violation;
-use crate::body::JOINTS;
-use crate::lang::diagnostic::{codes, Diagnostic};
+use crate::lang::diagnostic::{Diagnostic, codes};
 use crate::lang::{AnchorRequest, Output};
-use crate::plan::{self, p3, Anchor};
+use crate::plan::{self, Anchor, p3};
 use glam::{Quat, Vec3};
 use std::collections::HashMap;
 use std::sync::Mutex;
@@ -27,9 +27,15 @@ use std::sync::Mutex;
 pub enum Verdict {
     Met,
     /// A keypoint stays this far (m) from its target.
-    Missed { joint: &'static str, error: f32 },
+    Missed {
+        joint: &'static str,
+        error: f32,
+    },
     /// A foot joint ends this far (m) below where it stands.
-    BelowFloor { joint: &'static str, depth: f32 },
+    BelowFloor {
+        joint: &'static str,
+        depth: f32,
+    },
     /// The pose leaves the data's joint ranges.
     Unnatural(Violation),
 }
@@ -56,6 +62,7 @@ pub trait PoseSolver: Sync {
 /// Solve every request of `out` with `solver`: attach each anchor to its step of the plan, or add
 /// its diagnostic, in the order the actions came. A plan with a failed anchor is no plan.
 pub fn solve(out: &mut Output, solver: &dyn PoseSolver) {
+    type Key = Vec<(usize, [i32; 3])>;
     let requests = std::mem::take(&mut out.anchor_requests);
     let mut distinct: Vec<&[(usize, [i32; 3])]> = Vec::new();
     for r in &requests {
@@ -64,15 +71,25 @@ pub fn solve(out: &mut Output, solver: &dyn PoseSolver) {
         }
     }
     // Distinct poses on all cores, repeated ones once.
-    let solved: Mutex<HashMap<Vec<(usize, [i32; 3])>, Result<LocalPose, String>>> = Mutex::default();
-    let workers = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1).min(distinct.len()).max(1);
+    let solved: Mutex<HashMap<Key, Result<LocalPose, String>>> = Mutex::default();
+    let workers = std::thread::available_parallelism()
+        .map(|n| n.get())
+        .unwrap_or(1)
+        .min(distinct.len())
+        .max(1);
     std::thread::scope(|s| {
         for w in 0..workers {
-            let keys: Vec<&[(usize, [i32; 3])]> = distinct.iter().copied().skip(w).step_by(workers).collect();
+            let keys: Vec<&[(usize, [i32; 3])]> =
+                distinct.iter().copied().skip(w).step_by(workers).collect();
             let solved = &solved;
             s.spawn(move || {
                 for k in keys {
-                    let kps: Vec<(usize, Vec3)> = k.iter().map(|(j, p)| (*j, Vec3::new(p[0] as f32, p[1] as f32, p[2] as f32) / 1000.0)).collect();
+                    let kps: Vec<(usize, Vec3)> = k
+                        .iter()
+                        .map(|(j, p)| {
+                            (*j, Vec3::new(p[0] as f32, p[1] as f32, p[2] as f32) / 1000.0)
+                        })
+                        .collect();
                     let result = solver.solve(&kps);
                     if let Ok(mut m) = solved.lock() {
                         m.insert(k.to_vec(), result);
@@ -83,10 +100,13 @@ pub fn solve(out: &mut Output, solver: &dyn PoseSolver) {
     });
     let solved = solved.into_inner().unwrap_or_default();
     for r in &requests {
-        let result = solved.get(&r.key).cloned().unwrap_or_else(|| Err("the solver did not answer".into()));
+        let result =
+            solved.get(&r.key).cloned().unwrap_or_else(|| Err("the solver did not answer".into()));
         match finish(r, result) {
             Ok(anchor) => {
-                if let Some(plan::Step::Act(a)) = out.plan.as_mut().and_then(|p| p.steps.get_mut(r.step)) {
+                if let Some(plan::Step::Act(a)) =
+                    out.plan.as_mut().and_then(|p| p.steps.get_mut(r.step))
+                {
                     a.anchor = Some(anchor);
                 }
             }
@@ -100,15 +120,28 @@ pub fn solve(out: &mut Output, solver: &dyn PoseSolver) {
 
 fn finish(r: &AnchorRequest, solved: Result<LocalPose, String>) -> Result<Anchor, Diagnostic> {
     let (action, span) = (r.action.as_str(), r.span);
-    let mut s = solved.map_err(|e| Diagnostic::error(codes::IMPOSSIBLE_POSE, format!("the anchor pose of `{action}` could not be solved: {e}")).at(span, "here"))?;
+    let mut s = solved.map_err(|e| {
+        Diagnostic::error(
+            codes::IMPOSSIBLE_POSE,
+            format!("the anchor pose of `{action}` could not be solved: {e}"),
+        )
+        .at(span, "here")
+    })?;
     s.root = r.turn * s.root + r.origin;
     s.rotations[0] = (r.turn * s.rotations[0]).normalize();
-    let closest: Vec<String> = s.errors.iter().map(|&(j, e)| format!("`{}` {:.0} cm", JOINT_NAMES[j], e * 100.0)).collect();
+    let closest: Vec<String> = s
+        .errors
+        .iter()
+        .map(|&(j, e)| format!("`{}` {:.0} cm", JOINT_NAMES[j], e * 100.0))
+        .collect();
     let fail = |message: String, help: String| {
         Diagnostic::error(codes::IMPOSSIBLE_POSE, message)
             .at(span, "no natural pose of the body meets these keypoints")
             .help(help)
-            .note(format!("the closest natural pose misses the keypoints by {}", closest.join(", ")))
+            .note(format!(
+                "the closest natural pose misses the keypoints by {}",
+                closest.join(", ")
+            ))
     };
     match &s.verdict {
         Verdict::Met => {}
@@ -119,7 +152,12 @@ fn finish(r: &AnchorRequest, solved: Result<LocalPose, String>) -> Result<Anchor
             ));
         }
         Verdict::BelowFloor { joint, depth } => {
-            return Err(fail(format!("`{action}` cannot be posed: `{joint}` would go {depth:.2} m into the floor"), "raise the keypoints or let the body stand closer".into()));
+            return Err(fail(
+                format!(
+                    "`{action}` cannot be posed: `{joint}` would go {depth:.2} m into the floor"
+                ),
+                "raise the keypoints or let the body stand closer".into(),
+            ));
         }
         Verdict::Unnatural(v) => {
             return Err(fail(format!("`{action}` can only be posed unnaturally: `{}` {}", v.joint, v.what), "move the keypoints so that the body can meet them without that joint leaving its range".into()));
@@ -127,7 +165,15 @@ fn finish(r: &AnchorRequest, solved: Result<LocalPose, String>) -> Result<Anchor
     }
     Ok(Anchor {
         root: p3(s.root),
-        rotations: s.rotations.iter().map(|q| [q.x, q.y, q.z, q.w].map(|c| (c * 10_000.0).round() / 10_000.0)).collect(),
-        errors: s.errors.iter().map(|&(j, e)| (JOINT_NAMES[j].to_string(), plan::round(e))).collect(),
+        rotations: s
+            .rotations
+            .iter()
+            .map(|q| [q.x, q.y, q.z, q.w].map(|c| (c * 10_000.0).round() / 10_000.0))
+            .collect(),
+        errors: s
+            .errors
+            .iter()
+            .map(|&(j, e)| (JOINT_NAMES[j].to_string(), plan::round(e)))
+            .collect(),
     })
 }

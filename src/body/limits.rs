@@ -7,7 +7,7 @@
 //! widened by [`MARGIN`]. The legs' crossing is the left knee's and left ankle's side-to-side
 //! position minus the right's, in the pelvis's frame (+X is the body's left).
 
-use super::{Skeleton, JOINTS};
+use super::{JOINTS, Skeleton};
 use crate::body::joints::JOINT_NAMES;
 use glam::{Quat, Vec3};
 use serde::{Deserialize, Serialize};
@@ -90,14 +90,28 @@ impl JointRanges {
             for (a, axis) in ["x", "y", "z"].iter().enumerate() {
                 let (lo, hi) = (self.min[j - 1][a], self.max[j - 1][a]);
                 if v[a] < lo || v[a] > hi {
-                    out.push(Violation { joint: JOINT_NAMES[j], what: format!("turns {:.0}° about {axis}, outside the data's {:.0}° to {:.0}°", v[a].to_degrees(), lo.to_degrees(), hi.to_degrees()) });
+                    out.push(Violation {
+                        joint: JOINT_NAMES[j],
+                        what: format!(
+                            "turns {:.0}° about {axis}, outside the data's {:.0}° to {:.0}°",
+                            v[a].to_degrees(),
+                            lo.to_degrees(),
+                            hi.to_degrees()
+                        ),
+                    });
                 }
             }
         }
         let g = leg_gaps(rotations);
         for (k, part) in ["knees", "ankles"].iter().enumerate() {
             if g[k] < self.leg_gap_min[k] {
-                out.push(Violation { joint: if k == 0 { "left_knee" } else { "left_ankle" }, what: format!("the {part} cross: left is {:.2} m right of right (data: at most {:.2} m)", -g[k], -self.leg_gap_min[k]) });
+                out.push(Violation {
+                    joint: if k == 0 { "left_knee" } else { "left_ankle" },
+                    what: format!(
+                        "the {part} cross: left is {:.2} m right of right (data: at most {:.2} m)",
+                        -g[k], -self.leg_gap_min[k]
+                    ),
+                });
             }
         }
         out
@@ -114,7 +128,11 @@ impl JointRanges {
             return None;
         }
         let triple = |i: usize| [v[3 * i], v[3 * i + 1], v[3 * i + 2]];
-        Some(JointRanges { min: (0..n).map(triple).collect(), max: (n..2 * n).map(triple).collect(), leg_gap_min: [v[6 * n], v[6 * n + 1]] })
+        Some(JointRanges {
+            min: (0..n).map(triple).collect(),
+            max: (n..2 * n).map(triple).collect(),
+            leg_gap_min: [v[6 * n], v[6 * n + 1]],
+        })
     }
 }
 
@@ -160,7 +178,11 @@ mod tests {
         // Left hip swung far to the right (about the forward axis).
         p[1] = Quat::from_rotation_z(-0.5);
         p[2] = Quat::from_rotation_z(0.5);
-        assert!(r.violations(&p).iter().any(|v| v.what.contains("cross")), "{:?}", r.violations(&p));
+        assert!(
+            r.violations(&p).iter().any(|v| v.what.contains("cross")),
+            "{:?}",
+            r.violations(&p)
+        );
     }
 
     #[test]

@@ -7,4 +7,4 @@ pub mod limits;
 pub mod mesh;
 pub mod skeleton;
 
-pub use skeleton::{Skeleton, WorldPose, JOINTS};
+pub use skeleton::{JOINTS, Skeleton, WorldPose};

@@ -31,7 +31,8 @@ fn measured() -> [Vec3; JOINTS] {
     struct File {
         joints: std::collections::BTreeMap<String, [f32; 3]>,
     }
-    let f: File = serde_json::from_str(include_str!("../../assets/body/makehuman_joints.json")).expect("assets/body/makehuman_joints.json");
+    let f: File = serde_json::from_str(include_str!("../../assets/body/makehuman_joints.json"))
+        .expect("assets/body/makehuman_joints.json");
     JOINT_NAMES.map(|n| Vec3::from_array(f.joints[n]))
 }
 
@@ -57,7 +58,8 @@ impl Skeleton {
             let side = if a[child].x > 0.0 { 1.0 } else { -1.0 };
             offsets[child] = Vec3::new(side * offsets[child].length(), 0.0, 0.0);
         }
-        let rest_pose = Skeleton { offsets, rest: [Vec3::ZERO; JOINTS], bind: [Mat4::IDENTITY; JOINTS] };
+        let rest_pose =
+            Skeleton { offsets, rest: [Vec3::ZERO; JOINTS], bind: [Mat4::IDENTITY; JOINTS] };
         let rest = rest_pose.fk(a[0], &[Quat::IDENTITY; JOINTS]).positions;
         // Bind: the A-pose. Each straightened arm joint turns its T-pose bone onto the A-pose
         // bone (shortest arc); the hand follows the wrist; everything else is unrotated.
@@ -127,7 +129,11 @@ mod tests {
         let a = measured();
         for j in 1..JOINTS {
             let p = PARENTS[j] as usize;
-            assert!((s.offsets[j].length() - a[j].distance(a[p])).abs() < 1e-5, "{}", JOINT_NAMES[j]);
+            assert!(
+                (s.offsets[j].length() - a[j].distance(a[p])).abs() < 1e-5,
+                "{}",
+                JOINT_NAMES[j]
+            );
         }
     }
 }

@@ -146,7 +146,9 @@ impl EngineArgs {
         if self.no_foot_lock {
             passes.foot_lock = None;
         }
-        if self.no_swing_lift && let Some(lock) = &mut passes.foot_lock {
+        if self.no_swing_lift
+            && let Some(lock) = &mut passes.foot_lock
+        {
             lock.swing_lift = false;
         }
         if self.no_arm_clearance {

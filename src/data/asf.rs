@@ -3,8 +3,8 @@
 //! root `order` and `axis`, and each bone's `axis` order and `dof` order are honoured.
 //! Positions come out as bone ends in metres (Y up), named by bone (`root` for the root).
 
-use super::retarget::SourceClip;
 use super::DataError;
+use super::retarget::SourceClip;
 use glam::{Mat3, Vec3};
 use std::collections::HashMap;
 
@@ -45,7 +45,9 @@ fn euler(order: &[char], values: &[f32], degrees: bool) -> Mat3 {
 }
 
 fn num(name: &str, line: usize, t: &str) -> Result<f32, DataError> {
-    let v: f32 = t.parse().map_err(|_| DataError::new(name, format!("line {line}: expected a number, found `{t}`")))?;
+    let v: f32 = t.parse().map_err(|_| {
+        DataError::new(name, format!("line {line}: expected a number, found `{t}`"))
+    })?;
     if !v.is_finite() {
         return Err(DataError::new(name, format!("line {line}: `{t}` is not a finite number")));
     }
@@ -59,7 +61,8 @@ impl Asf {
         let mut cur: Option<Bone> = None;
         let mut axis_pending: Option<(Vec<f32>, String)> = None;
         let (mut length_unit, mut degrees) = (1.0f32, true);
-        let (mut root_order, mut root_axis, mut root_position, mut root_orientation) = (Vec::new(), "XYZ".to_string(), Vec3::ZERO, Vec3::ZERO);
+        let (mut root_order, mut root_axis, mut root_position, mut root_orientation) =
+            (Vec::new(), "XYZ".to_string(), Vec3::ZERO, Vec3::ZERO);
         let mut hierarchy: Vec<(String, Vec<String>)> = Vec::new();
         for (i, raw) in text.lines().enumerate() {
             let line = i + 1;
@@ -81,49 +84,106 @@ impl Asf {
                 "root" => match t[0] {
                     "order" => root_order = t[1..].iter().map(|s| s.to_ascii_lowercase()).collect(),
                     "axis" if t.len() > 1 => root_axis = t[1].to_string(),
-                    "position" if t.len() >= 4 => root_position = Vec3::new(num(name, line, t[1])?, num(name, line, t[2])?, num(name, line, t[3])?),
-                    "orientation" if t.len() >= 4 => root_orientation = Vec3::new(num(name, line, t[1])?, num(name, line, t[2])?, num(name, line, t[3])?),
+                    "position" if t.len() >= 4 => {
+                        root_position = Vec3::new(
+                            num(name, line, t[1])?,
+                            num(name, line, t[2])?,
+                            num(name, line, t[3])?,
+                        )
+                    }
+                    "orientation" if t.len() >= 4 => {
+                        root_orientation = Vec3::new(
+                            num(name, line, t[1])?,
+                            num(name, line, t[2])?,
+                            num(name, line, t[3])?,
+                        )
+                    }
                     _ => {}
                 },
                 "bonedata" => match t[0] {
-                    "begin" => cur = Some(Bone { name: String::new(), direction: Vec3::ZERO, length: 0.0, c: Mat3::IDENTITY, dofs: Vec::new(), parent: None }),
+                    "begin" => {
+                        cur = Some(Bone {
+                            name: String::new(),
+                            direction: Vec3::ZERO,
+                            length: 0.0,
+                            c: Mat3::IDENTITY,
+                            dofs: Vec::new(),
+                            parent: None,
+                        })
+                    }
                     "end" => {
-                        let mut b = cur.take().ok_or_else(|| DataError::new(name, format!("line {line}: `end` without `begin`")))?;
+                        let mut b = cur.take().ok_or_else(|| {
+                            DataError::new(name, format!("line {line}: `end` without `begin`"))
+                        })?;
                         if let Some((v, order)) = axis_pending.take() {
                             b.c = euler(&order.chars().collect::<Vec<_>>(), &v, degrees);
                         }
                         if b.name.is_empty() {
-                            return Err(DataError::new(name, format!("line {line}: a bone without a name")));
+                            return Err(DataError::new(
+                                name,
+                                format!("line {line}: a bone without a name"),
+                            ));
                         }
                         bones.push(b);
                     }
                     _ => {
-                        let b = cur.as_mut().ok_or_else(|| DataError::new(name, format!("line {line}: bone data outside `begin`/`end`")))?;
+                        let b = cur.as_mut().ok_or_else(|| {
+                            DataError::new(
+                                name,
+                                format!("line {line}: bone data outside `begin`/`end`"),
+                            )
+                        })?;
                         match t[0] {
                             "name" if t.len() > 1 => b.name = t[1].to_string(),
-                            "direction" if t.len() >= 4 => b.direction = Vec3::new(num(name, line, t[1])?, num(name, line, t[2])?, num(name, line, t[3])?),
+                            "direction" if t.len() >= 4 => {
+                                b.direction = Vec3::new(
+                                    num(name, line, t[1])?,
+                                    num(name, line, t[2])?,
+                                    num(name, line, t[3])?,
+                                )
+                            }
                             "length" if t.len() > 1 => b.length = num(name, line, t[1])?,
-                            "axis" if t.len() >= 5 => axis_pending = Some((vec![num(name, line, t[1])?, num(name, line, t[2])?, num(name, line, t[3])?], t[4].to_string())),
-                            "dof" => b.dofs = t[1..].iter().map(|s| s.to_ascii_lowercase()).collect(),
+                            "axis" if t.len() >= 5 => {
+                                axis_pending = Some((
+                                    vec![
+                                        num(name, line, t[1])?,
+                                        num(name, line, t[2])?,
+                                        num(name, line, t[3])?,
+                                    ],
+                                    t[4].to_string(),
+                                ))
+                            }
+                            "dof" => {
+                                b.dofs = t[1..].iter().map(|s| s.to_ascii_lowercase()).collect()
+                            }
                             _ => {}
                         }
                     }
                 },
-                "hierarchy"
-                    if t[0] != "begin" && t[0] != "end" => {
-                        hierarchy.push((t[0].to_string(), t[1..].iter().map(|s| s.to_string()).collect()));
-                    }
+                "hierarchy" if t[0] != "begin" && t[0] != "end" => {
+                    hierarchy
+                        .push((t[0].to_string(), t[1..].iter().map(|s| s.to_string()).collect()));
+                }
                 _ => {}
             }
         }
         if bones.is_empty() {
             return Err(DataError::new(name, "no bones in `:bonedata`"));
         }
-        let index: HashMap<String, usize> = bones.iter().enumerate().map(|(i, b)| (b.name.clone(), i)).collect();
+        let index: HashMap<String, usize> =
+            bones.iter().enumerate().map(|(i, b)| (b.name.clone(), i)).collect();
         for (parent, children) in &hierarchy {
-            let p = if parent == "root" { None } else { Some(*index.get(parent).ok_or_else(|| DataError::new(name, format!("the hierarchy names an unknown bone `{parent}`")))?) };
+            let p = if parent == "root" {
+                None
+            } else {
+                Some(*index.get(parent).ok_or_else(|| {
+                    DataError::new(name, format!("the hierarchy names an unknown bone `{parent}`"))
+                })?)
+            };
             for c in children {
-                let ci = *index.get(c).ok_or_else(|| DataError::new(name, format!("the hierarchy names an unknown bone `{c}`")))?;
+                let ci = *index.get(c).ok_or_else(|| {
+                    DataError::new(name, format!("the hierarchy names an unknown bone `{c}`"))
+                })?;
                 bones[ci].parent = p;
             }
         }
@@ -143,12 +203,17 @@ impl Asf {
             }
         }
         let old: Vec<Bone> = bones.clone();
-        let remap: HashMap<usize, usize> = order.iter().enumerate().map(|(new, &old_i)| (old_i, new)).collect();
-        let bones: Vec<Bone> = order.iter().map(|&i| Bone { parent: old[i].parent.map(|p| remap[&p]), ..old[i].clone() }).collect();
+        let remap: HashMap<usize, usize> =
+            order.iter().enumerate().map(|(new, &old_i)| (old_i, new)).collect();
+        let bones: Vec<Bone> = order
+            .iter()
+            .map(|&i| Bone { parent: old[i].parent.map(|p| remap[&p]), ..old[i].clone() })
+            .collect();
         if root_order.is_empty() {
             root_order = ["tx", "ty", "tz", "rx", "ry", "rz"].map(String::from).to_vec();
         }
-        let root_c = euler(&root_axis.chars().collect::<Vec<_>>(), &root_orientation.to_array(), degrees);
+        let root_c =
+            euler(&root_axis.chars().collect::<Vec<_>>(), &root_orientation.to_array(), degrees);
         // `length 0.45`: one unit is 1/0.45 inch.
         let metres_per_unit = 0.0254 / length_unit;
         Ok(Asf { bones, root_order, root_c, root_position, metres_per_unit, degrees })
@@ -160,7 +225,8 @@ impl Asf {
 
     /// Read AMC frames and pose them: one `SourceClip` of bone-end positions.
     pub fn clip(&self, name: &str, amc: &str, fps: f32) -> Result<SourceClip, DataError> {
-        let index: HashMap<&str, usize> = self.bones.iter().enumerate().map(|(i, b)| (b.name.as_str(), i)).collect();
+        let index: HashMap<&str, usize> =
+            self.bones.iter().enumerate().map(|(i, b)| (b.name.as_str(), i)).collect();
         let mut frames: Vec<HashMap<String, Vec<f32>>> = Vec::new();
         for (i, raw) in amc.lines().enumerate() {
             let line = i + 1;
@@ -173,13 +239,34 @@ impl Asf {
                 frames.push(HashMap::new());
                 continue;
             }
-            let frame = frames.last_mut().ok_or_else(|| DataError::new(name, format!("line {line}: values before the first frame number")))?;
-            let values = t[1..].iter().map(|v| num(name, line, v)).collect::<Result<Vec<f32>, _>>()?;
-            let expected = if t[0] == "root" { self.root_order.len() } else {
-                self.bones.get(*index.get(t[0]).ok_or_else(|| DataError::new(name, format!("line {line}: bone `{}` is not in the skeleton", t[0])))?).unwrap().dofs.len()
+            let frame = frames.last_mut().ok_or_else(|| {
+                DataError::new(name, format!("line {line}: values before the first frame number"))
+            })?;
+            let values =
+                t[1..].iter().map(|v| num(name, line, v)).collect::<Result<Vec<f32>, _>>()?;
+            let expected = if t[0] == "root" {
+                self.root_order.len()
+            } else {
+                self.bones
+                    .get(*index.get(t[0]).ok_or_else(|| {
+                        DataError::new(
+                            name,
+                            format!("line {line}: bone `{}` is not in the skeleton", t[0]),
+                        )
+                    })?)
+                    .unwrap()
+                    .dofs
+                    .len()
             };
             if values.len() != expected {
-                return Err(DataError::new(name, format!("line {line}: `{}` has {} values, its skeleton declares {expected}", t[0], values.len())));
+                return Err(DataError::new(
+                    name,
+                    format!(
+                        "line {line}: `{}` has {} values, its skeleton declares {expected}",
+                        t[0],
+                        values.len()
+                    ),
+                ));
             }
             frame.insert(t[0].to_string(), values);
         }
@@ -191,7 +278,8 @@ impl Asf {
         joint_names.extend(self.bones.iter().map(|b| b.name.clone()));
         let mut positions = Vec::with_capacity(frames.len());
         for f in &frames {
-            let root = f.get("root").ok_or_else(|| DataError::new(name, "a frame without `root`"))?;
+            let root =
+                f.get("root").ok_or_else(|| DataError::new(name, "a frame without `root`"))?;
             let mut t = self.root_position;
             let (mut rot_axes, mut rot_vals) = (Vec::new(), Vec::new());
             for (k, v) in self.root_order.iter().zip(root) {
@@ -205,7 +293,8 @@ impl Asf {
                     }
                 }
             }
-            let root_r = self.root_c * euler(&rot_axes, &rot_vals, self.degrees) * self.root_c.inverse();
+            let root_r =
+                self.root_c * euler(&rot_axes, &rot_vals, self.degrees) * self.root_c.inverse();
             let mut world = vec![Mat3::IDENTITY; self.bones.len()];
             let mut end = vec![Vec3::ZERO; self.bones.len()];
             let mut out = vec![t * s];
@@ -215,7 +304,11 @@ impl Asf {
                     None => (root_r, t),
                 };
                 let m = match f.get(&b.name) {
-                    Some(v) => euler(&b.dofs.iter().map(|d| d.chars().nth(1).unwrap_or('x')).collect::<Vec<_>>(), v, self.degrees),
+                    Some(v) => euler(
+                        &b.dofs.iter().map(|d| d.chars().nth(1).unwrap_or('x')).collect::<Vec<_>>(),
+                        v,
+                        self.degrees,
+                    ),
                     None => Mat3::IDENTITY,
                 };
                 world[i] = pr * b.c * m * b.c.inverse();

@@ -113,7 +113,8 @@ fn tokenize(text: &str) -> Vec<Token<'_>> {
             // `{`/`}` may touch a name in hand-written files.
             let mut rest = t;
             while !rest.is_empty() {
-                let cut = rest.find(['{', '}']).map(|k| if k == 0 { 1 } else { k }).unwrap_or(rest.len());
+                let cut =
+                    rest.find(['{', '}']).map(|k| if k == 0 { 1 } else { k }).unwrap_or(rest.len());
                 out.push(Token { text: &rest[..cut], line: i + 1 });
                 rest = &rest[cut..];
             }
@@ -135,7 +136,11 @@ impl<'a> Parser<'a> {
     }
 
     fn next(&mut self) -> Result<&'a str, DataError> {
-        let t = self.tokens.get(self.pos).map(|t| t.text).ok_or_else(|| self.err("the file ends too early (truncated?)"))?;
+        let t = self
+            .tokens
+            .get(self.pos)
+            .map(|t| t.text)
+            .ok_or_else(|| self.err("the file ends too early (truncated?)"))?;
         self.pos += 1;
         Ok(t)
     }
@@ -212,7 +217,10 @@ impl<'a> Parser<'a> {
                 frame.push(self.number()?);
             }
             if self.tokens.get(self.pos).is_some_and(|t| Some(t.line) == line) {
-                return Err(self.err(format!("frame {} has more values than the {values} channels the hierarchy declares", f + 1)));
+                return Err(self.err(format!(
+                    "frame {} has more values than the {values} channels the hierarchy declares",
+                    f + 1
+                )));
             }
             frames.push(frame);
         }
@@ -222,7 +230,12 @@ impl<'a> Parser<'a> {
         Ok(Bvh { joints, frame_time, frames })
     }
 
-    fn joint(&mut self, parent: Option<usize>, joints: &mut Vec<Joint>, values: &mut usize) -> Result<(), DataError> {
+    fn joint(
+        &mut self,
+        parent: Option<usize>,
+        joints: &mut Vec<Joint>,
+        values: &mut usize,
+    ) -> Result<(), DataError> {
         let name = self.next()?.to_string();
         self.expect("{")?;
         self.expect("OFFSET")?;
@@ -251,7 +264,14 @@ impl<'a> Parser<'a> {
             }
         }
         let index = joints.len();
-        joints.push(Joint { name, parent, offset, channels: channels.clone(), first_value: *values, end: None });
+        joints.push(Joint {
+            name,
+            parent,
+            offset,
+            channels: channels.clone(),
+            first_value: *values,
+            end: None,
+        });
         *values += channels.len();
         loop {
             let t = self.next()?;
@@ -267,7 +287,9 @@ impl<'a> Parser<'a> {
                 }
                 _ => {
                     self.pos -= 1;
-                    return Err(self.err(format!("expected `JOINT`, `End Site` or `}}`, found `{t}`")));
+                    return Err(
+                        self.err(format!("expected `JOINT`, `End Site` or `}}`, found `{t}`"))
+                    );
                 }
             }
         }
@@ -300,7 +322,11 @@ mod tests {
     #[test]
     fn bad_files_are_errors_that_name_the_file_and_line() {
         let truncated = &SMALL[..SMALL.len() - 10];
-        assert!(err(truncated).contains("clip.bvh") && err(truncated).contains("frame 2"), "{}", err(truncated));
+        assert!(
+            err(truncated).contains("clip.bvh") && err(truncated).contains("frame 2"),
+            "{}",
+            err(truncated)
+        );
         let cut = SMALL.replace("1 90 0 90 0 0 90 0 0\n", "");
         assert!(err(&cut).contains("ends after frame 1 of the 2"), "{}", err(&cut));
         let wrong = SMALL.replace("1 90 0 90 0 0 90 0 0", "1 90 0 90 0 0 90 0");
@@ -309,7 +335,8 @@ mod tests {
         assert!(err(&nan).contains("not a finite number"), "{}", err(&nan));
         let empty = SMALL.replace("Frames: 2", "Frames: 0");
         assert!(err(&empty).contains("at least one"), "{}", err(&empty));
-        let channel = SMALL.replace("Xrotation Yrotation Zrotation", "Xrotation Wrotation Zrotation");
+        let channel =
+            SMALL.replace("Xrotation Yrotation Zrotation", "Xrotation Wrotation Zrotation");
         assert!(err(&channel).contains("unknown channel `Wrotation`"));
         assert!(err("").contains("HIERARCHY") || err("").contains("truncated"));
     }

@@ -6,10 +6,10 @@
 //! is validation), with normalization statistics from the training frames.
 
 use super::DataError;
-use crate::motion::canonical::Canonical;
-use crate::motion::features::{encode, FEATURES};
-use crate::motion::mirror::mirror;
 use crate::motion::Motion;
+use crate::motion::canonical::Canonical;
+use crate::motion::features::{FEATURES, encode};
+use crate::motion::mirror::mirror;
 use std::path::Path;
 
 #[derive(Clone)]
@@ -64,17 +64,36 @@ pub fn build(dir: &Path, progress: impl Fn(usize, usize)) -> Result<(Dataset, Su
         .filter(|p| p.file_name().is_some_and(|n| is_forward_walk(&n.to_string_lossy())))
         .collect();
     if files.is_empty() {
-        return Err(DataError::new(dir.display().to_string(), "no Bandai walking clips (`*_walk_*`, `*_walk-turn-*`) under it"));
+        return Err(DataError::new(
+            dir.display().to_string(),
+            "no Bandai walking clips (`*_walk_*`, `*_walk-turn-*`) under it",
+        ));
     }
-    let mut ds = Dataset { frames: Vec::new(), starts: vec![0], validation: Vec::new(), names: Vec::new(), mean: Vec::new(), std: Vec::new() };
-    let mut summary = Summary { speed_range: (f32::MAX, f32::MIN), turn_range_deg_per_s: (f32::MAX, f32::MIN), ..Default::default() };
+    let mut ds = Dataset {
+        frames: Vec::new(),
+        starts: vec![0],
+        validation: Vec::new(),
+        names: Vec::new(),
+        mean: Vec::new(),
+        std: Vec::new(),
+    };
+    let mut summary = Summary {
+        speed_range: (f32::MAX, f32::MIN),
+        turn_range_deg_per_s: (f32::MAX, f32::MIN),
+        ..Default::default()
+    };
     for (i, f) in files.iter().enumerate() {
         progress(i, files.len());
         let m = super::load_motion(f, false)?.motion;
         if m.len() < 61 {
             continue;
         }
-        ds.add_clip(&mut summary, &f.file_name().unwrap_or_default().to_string_lossy(), &m, i % 10 == 9);
+        ds.add_clip(
+            &mut summary,
+            &f.file_name().unwrap_or_default().to_string_lossy(),
+            &m,
+            i % 10 == 9,
+        );
     }
     ds.measure();
     Ok((ds, summary))
@@ -82,7 +101,9 @@ pub fn build(dir: &Path, progress: impl Fn(usize, usize)) -> Result<(Dataset, Su
 
 /// Per-feature mean and standard deviation of some frames (each std at least 1e-3, so that a
 /// constant feature still normalizes).
-pub fn mean_and_std<'a>(frames: impl IntoIterator<Item = &'a [f32; FEATURES]>) -> (Vec<f32>, Vec<f32>) {
+pub fn mean_and_std<'a>(
+    frames: impl IntoIterator<Item = &'a [f32; FEATURES]>,
+) -> (Vec<f32>, Vec<f32>) {
     let (mut sum, mut sq, mut n) = (vec![0.0f64; FEATURES], vec![0.0f64; FEATURES], 0.0f64);
     for f in frames {
         for k in 0..FEATURES {
@@ -93,7 +114,11 @@ pub fn mean_and_std<'a>(frames: impl IntoIterator<Item = &'a [f32; FEATURES]>) -
     }
     let n = n.max(1.0);
     let mean = sum.iter().map(|s| (s / n) as f32).collect();
-    let std = sq.iter().zip(&sum).map(|(q, s)| ((q / n - (s / n).powi(2)).max(0.0).sqrt() as f32).max(1e-3)).collect();
+    let std = sq
+        .iter()
+        .zip(&sum)
+        .map(|(q, s)| ((q / n - (s / n).powi(2)).max(0.0).sqrt() as f32).max(1e-3))
+        .collect();
     (mean, std)
 }
 
@@ -102,7 +127,8 @@ impl Dataset {
     fn add_clip(&mut self, summary: &mut Summary, name: &str, m: &Motion, validation: bool) {
         let (speed, turn) = clip_stats(m);
         summary.speed_range = (summary.speed_range.0.min(speed), summary.speed_range.1.max(speed));
-        summary.turn_range_deg_per_s = (summary.turn_range_deg_per_s.0.min(turn), summary.turn_range_deg_per_s.1.max(turn));
+        summary.turn_range_deg_per_s =
+            (summary.turn_range_deg_per_s.0.min(turn), summary.turn_range_deg_per_s.1.max(turn));
         summary.minutes += m.duration() / 60.0;
         summary.clips += 1;
         for (k, clip) in [m.clone(), mirror(m)].into_iter().enumerate() {
@@ -117,7 +143,10 @@ impl Dataset {
 
     /// Normalization over the training frames.
     fn measure(&mut self) {
-        let training: Vec<&[f32; FEATURES]> = (0..self.validation.len()).filter(|&c| !self.validation[c]).flat_map(|c| &self.frames[self.starts[c]..self.starts[c + 1]]).collect();
+        let training: Vec<&[f32; FEATURES]> = (0..self.validation.len())
+            .filter(|&c| !self.validation[c])
+            .flat_map(|c| &self.frames[self.starts[c]..self.starts[c + 1]])
+            .collect();
         (self.mean, self.std) = mean_and_std(training);
     }
 
@@ -127,30 +156,53 @@ impl Dataset {
         let frames: Vec<f32> = self.frames.iter().flatten().copied().collect();
         let starts: Vec<f32> = self.starts.iter().map(|&s| s as f32).collect();
         let val: Vec<f32> = self.validation.iter().map(|&v| v as u8 as f32).collect();
-        let data = [("frames", f(&frames), vec![self.frames.len(), FEATURES]), ("starts", f(&starts), vec![starts.len()]), ("validation", f(&val), vec![val.len()]), ("mean", f(&self.mean), vec![FEATURES]), ("std", f(&self.std), vec![FEATURES])];
-        let views: Vec<(String, TensorView)> = data.iter().map(|(n, b, s)| (n.to_string(), TensorView::new(Dtype::F32, s.clone(), b).unwrap())).collect();
+        let data = [
+            ("frames", f(&frames), vec![self.frames.len(), FEATURES]),
+            ("starts", f(&starts), vec![starts.len()]),
+            ("validation", f(&val), vec![val.len()]),
+            ("mean", f(&self.mean), vec![FEATURES]),
+            ("std", f(&self.std), vec![FEATURES]),
+        ];
+        let views: Vec<(String, TensorView)> = data
+            .iter()
+            .map(|(n, b, s)| (n.to_string(), TensorView::new(Dtype::F32, s.clone(), b).unwrap()))
+            .collect();
         let meta = std::collections::HashMap::from([("names".to_string(), self.names.join("\n"))]);
-        let bytes = safetensors::tensor::serialize(views, Some(meta)).map_err(|e| DataError::new(path.display().to_string(), e.to_string()))?;
+        let bytes = safetensors::tensor::serialize(views, Some(meta))
+            .map_err(|e| DataError::new(path.display().to_string(), e.to_string()))?;
         if let Some(d) = path.parent() {
             let _ = std::fs::create_dir_all(d);
         }
-        crate::files::write_atomically(path, &bytes).map_err(|e| DataError::new(path.display().to_string(), e.to_string()))
+        crate::files::write_atomically(path, &bytes)
+            .map_err(|e| DataError::new(path.display().to_string(), e.to_string()))
     }
 
     pub fn load(path: &Path) -> Result<Dataset, DataError> {
         let name = path.display().to_string();
-        let bytes = std::fs::read(path).map_err(|e| DataError::new(&name, format!("cannot read ({e}); build it with `choreo data build`")))?;
-        let st = safetensors::SafeTensors::deserialize(&bytes).map_err(|e| DataError::new(&name, e.to_string()))?;
+        let bytes = std::fs::read(path).map_err(|e| {
+            DataError::new(&name, format!("cannot read ({e}); build it with `choreo data build`"))
+        })?;
+        let st = safetensors::SafeTensors::deserialize(&bytes)
+            .map_err(|e| DataError::new(&name, e.to_string()))?;
         let get = |n: &str| -> Result<Vec<f32>, DataError> {
             let t = st.tensor(n).map_err(|e| DataError::new(&name, e.to_string()))?;
-            Ok(t.data().chunks_exact(4).map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]])).collect())
+            Ok(t.data()
+                .chunks_exact(4)
+                .map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]]))
+                .collect())
         };
         let flat = get("frames")?;
         let frames = flat.chunks_exact(FEATURES).map(|c| c.try_into().unwrap()).collect();
         let starts = get("starts")?.into_iter().map(|s| s as usize).collect();
         let validation = get("validation")?.into_iter().map(|v| v > 0.5).collect();
-        let (_, meta) = safetensors::SafeTensors::read_metadata(&bytes).map_err(|e| DataError::new(&name, e.to_string()))?;
-        let names = meta.metadata().as_ref().and_then(|m| m.get("names")).map(|s| s.lines().map(String::from).collect()).unwrap_or_default();
+        let (_, meta) = safetensors::SafeTensors::read_metadata(&bytes)
+            .map_err(|e| DataError::new(&name, e.to_string()))?;
+        let names = meta
+            .metadata()
+            .as_ref()
+            .and_then(|m| m.get("names"))
+            .map(|s| s.lines().map(String::from).collect())
+            .unwrap_or_default();
         Ok(Dataset { frames, starts, validation, names, mean: get("mean")?, std: get("std")? })
     }
 
@@ -165,7 +217,9 @@ impl Dataset {
 
 /// Whether a clip is one of the CMU sit-down/stand-up takes, the scarce material for sitting.
 pub fn is_sitting(name: &str) -> bool {
-    ["75_17_", "75_18_", "75_20_", "143_18_", "143_19_", "141_17_"].iter().any(|c| name.starts_with(c))
+    ["75_17_", "75_18_", "75_20_", "143_18_", "143_19_", "141_17_"]
+        .iter()
+        .any(|c| name.starts_with(c))
 }
 
 /// The TransNet cache (`choreo data transitions`): every clip under `dir` of at least
@@ -173,20 +227,43 @@ pub fn is_sitting(name: &str) -> bool {
 /// retargeted at 30 fps and mirrored, each canonicalized to its last frame; split by source clip
 /// (every tenth is validation); statistics over the training frames (the trainer measures its
 /// own over windows).
-pub fn build_all(dir: &Path, min_frames: usize, progress: impl Fn(usize, usize) + Sync) -> Result<(Dataset, Summary), DataError> {
+pub fn build_all(
+    dir: &Path,
+    min_frames: usize,
+    progress: impl Fn(usize, usize) + Sync,
+) -> Result<(Dataset, Summary), DataError> {
     let files = super::report::motion_files(dir);
     if files.is_empty() {
-        return Err(DataError::new(dir.display().to_string(), "no motion files (.bvh, .amc, gzip or not) under it"));
+        return Err(DataError::new(
+            dir.display().to_string(),
+            "no motion files (.bvh, .amc, gzip or not) under it",
+        ));
     }
     let loaded = super::load_all(&files, &progress);
-    let mut ds = Dataset { frames: Vec::new(), starts: vec![0], validation: Vec::new(), names: Vec::new(), mean: Vec::new(), std: Vec::new() };
-    let mut summary = Summary { speed_range: (f32::MAX, f32::MIN), turn_range_deg_per_s: (f32::MAX, f32::MIN), ..Default::default() };
+    let mut ds = Dataset {
+        frames: Vec::new(),
+        starts: vec![0],
+        validation: Vec::new(),
+        names: Vec::new(),
+        mean: Vec::new(),
+        std: Vec::new(),
+    };
+    let mut summary = Summary {
+        speed_range: (f32::MAX, f32::MIN),
+        turn_range_deg_per_s: (f32::MAX, f32::MIN),
+        ..Default::default()
+    };
     for (i, (f, m)) in files.iter().zip(loaded).enumerate() {
         let m = m?;
         if m.len() < min_frames {
             continue;
         }
-        ds.add_clip(&mut summary, &f.file_name().unwrap_or_default().to_string_lossy(), &m, i % 10 == 9);
+        ds.add_clip(
+            &mut summary,
+            &f.file_name().unwrap_or_default().to_string_lossy(),
+            &m,
+            i % 10 == 9,
+        );
     }
     ds.measure();
     Ok((ds, summary))

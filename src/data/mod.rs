@@ -19,7 +19,10 @@ pub use crate::files::DataError;
 pub fn load_motion(path: &std::path::Path, z_up: bool) -> Result<retarget::Retargeted, DataError> {
     if path.to_string_lossy().to_ascii_lowercase().ends_with(".npz") {
         // SMPL pose parameters need no retargeting: same joints, same rest.
-        return Ok(retarget::Retargeted { motion: amass::load(path, z_up)?, bone_error_deg: Vec::new() });
+        return Ok(retarget::Retargeted {
+            motion: amass::load(path, z_up)?,
+            bone_error_deg: Vec::new(),
+        });
     }
     let (clip, map) = load_source(path, z_up)?;
     let mut r = retarget::retarget(&clip, map)?;
@@ -29,9 +32,13 @@ pub fn load_motion(path: &std::path::Path, z_up: bool) -> Result<retarget::Retar
 
 /// Every file through [`load_motion`], on two worker threads (retargeting is the cost, and
 /// this machine has two cores), in the files' order; `progress(done, total)` as they finish.
-pub fn load_all(files: &[std::path::PathBuf], progress: &(impl Fn(usize, usize) + Sync)) -> Vec<Result<crate::motion::Motion, DataError>> {
+pub fn load_all(
+    files: &[std::path::PathBuf],
+    progress: &(impl Fn(usize, usize) + Sync),
+) -> Vec<Result<crate::motion::Motion, DataError>> {
     let done = std::sync::atomic::AtomicUsize::new(0);
-    let mut out: Vec<Option<Result<crate::motion::Motion, DataError>>> = (0..files.len()).map(|_| None).collect();
+    let mut out: Vec<Option<Result<crate::motion::Motion, DataError>>> =
+        (0..files.len()).map(|_| None).collect();
     std::thread::scope(|s| {
         let workers: Vec<_> = (0..2)
             .map(|w| {
@@ -41,7 +48,10 @@ pub fn load_all(files: &[std::path::PathBuf], progress: &(impl Fn(usize, usize) 
                         .step_by(2)
                         .map(|i| {
                             let r = load_motion(&files[i], false).map(|r| r.motion);
-                            progress(done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1, files.len());
+                            progress(
+                                done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1,
+                                files.len(),
+                            );
                             (i, r)
                         })
                         .collect::<Vec<_>>()
@@ -54,7 +64,14 @@ pub fn load_all(files: &[std::path::PathBuf], progress: &(impl Fn(usize, usize) 
             }
         }
     });
-    out.into_iter().zip(files).map(|(r, f)| r.unwrap_or_else(|| Err(DataError::new(f.display().to_string(), "reading it failed unexpectedly")))).collect()
+    out.into_iter()
+        .zip(files)
+        .map(|(r, f)| {
+            r.unwrap_or_else(|| {
+                Err(DataError::new(f.display().to_string(), "reading it failed unexpectedly"))
+            })
+        })
+        .collect()
 }
 
 fn is_amc(path: &std::path::Path) -> bool {
@@ -63,14 +80,21 @@ fn is_amc(path: &std::path::Path) -> bool {
 }
 
 /// A motion file as source joint positions, with the joint map that reads it.
-pub fn load_source(path: &std::path::Path, z_up: bool) -> Result<(retarget::SourceClip, &'static maps::JointMap), DataError> {
+pub fn load_source(
+    path: &std::path::Path,
+    z_up: bool,
+) -> Result<(retarget::SourceClip, &'static maps::JointMap), DataError> {
     let name = path.display().to_string();
     if is_amc(path) {
         let asf_path = find_asf(path)?;
         let asf = asf::Asf::parse(&asf_path.display().to_string(), &read::text(&asf_path)?)?;
         // AMC carries no frame rate: HDM05 names it (`_120.amc`), CMU records at 120 fps.
         let stem = path.file_name().map(|n| n.to_string_lossy().to_string()).unwrap_or_default();
-        let fps = stem.split(['_', '.']).filter_map(|t| t.parse::<f32>().ok()).filter(|f| [24.0, 25.0, 30.0, 60.0, 100.0, 120.0].contains(f)).next_back().unwrap_or(120.0);
+        let fps = stem
+            .split(['_', '.'])
+            .filter_map(|t| t.parse::<f32>().ok())
+            .rfind(|f| [24.0, 25.0, 30.0, 60.0, 100.0, 120.0].contains(f))
+            .unwrap_or(120.0);
         let mut clip = asf.clip(&name, &read::text(path)?, fps)?;
         if z_up {
             for f in &mut clip.positions {
@@ -81,14 +105,23 @@ pub fn load_source(path: &std::path::Path, z_up: bool) -> Result<(retarget::Sour
         }
         let map = &maps::ASF;
         if let Some(missing) = map.joints.iter().flatten().find(|j| clip.joint(j).is_none()) {
-            return Err(DataError::new(&name, format!("the skeleton has no bone `{missing}` (the asf joint map needs it)")));
+            return Err(DataError::new(
+                &name,
+                format!("the skeleton has no bone `{missing}` (the asf joint map needs it)"),
+            ));
         }
         return Ok((clip, map));
     }
     let bvh = bvh::Bvh::load(path)?;
     let map = maps::detect(|n| bvh.joint(n).is_some()).ok_or_else(|| {
         let names: Vec<&str> = bvh.joints.iter().take(6).map(|j| j.name.as_str()).collect();
-        DataError::new(&name, format!("unknown skeleton (joints {} …): no joint map fits; known maps: bandai, cmu, asf", names.join(", ")))
+        DataError::new(
+            &name,
+            format!(
+                "unknown skeleton (joints {} …): no joint map fits; known maps: bandai, cmu, asf",
+                names.join(", ")
+            ),
+        )
     })?;
     Ok((retarget::SourceClip::from_bvh(&name, &bvh, map, z_up), map))
 }
@@ -97,7 +130,8 @@ pub fn load_source(path: &std::path::Path, z_up: bool) -> Result<(retarget::Sour
 /// starts the clip's name (`HDM_mm.asf` for `HDM_mm_grabHighR_018_120.amc`), or the only one.
 fn find_asf(amc: &std::path::Path) -> Result<std::path::PathBuf, DataError> {
     let name = amc.display().to_string();
-    let dir = amc.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(std::path::Path::new("."));
+    let dir =
+        amc.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(std::path::Path::new("."));
     let clip = amc.file_name().map(|n| n.to_string_lossy().to_string()).unwrap_or_default();
     let asfs: Vec<std::path::PathBuf> = std::fs::read_dir(dir)
         .map_err(|e| DataError::new(&name, format!("cannot list its folder: {e}")))?
@@ -105,10 +139,16 @@ fn find_asf(amc: &std::path::Path) -> Result<std::path::PathBuf, DataError> {
         .map(|e| e.path())
         .filter(|p| p.extension().is_some_and(|e| e.eq_ignore_ascii_case("asf")))
         .collect();
-    let by_prefix: Vec<&std::path::PathBuf> = asfs.iter().filter(|p| p.file_stem().is_some_and(|s| clip.starts_with(&*s.to_string_lossy()))).collect();
+    let by_prefix: Vec<&std::path::PathBuf> = asfs
+        .iter()
+        .filter(|p| p.file_stem().is_some_and(|s| clip.starts_with(&*s.to_string_lossy())))
+        .collect();
     match (by_prefix.as_slice(), asfs.as_slice()) {
         ([one], _) => Ok((*one).clone()),
         (_, [one]) => Ok(one.clone()),
-        _ => Err(DataError::new(&name, "no ASF skeleton next to it (an AMC clip needs the .asf its name starts with)")),
+        _ => Err(DataError::new(
+            &name,
+            "no ASF skeleton next to it (an AMC clip needs the .asf its name starts with)",
+        )),
     }
 }

@@ -12,7 +12,7 @@ use super::DataError;
 use crate::motion::mirror::mirror;
 use std::path::Path;
 
-pub use crate::motion::pose::{decode_pose, encode_pose, POSE_FEATURES, POSE_JOINTS};
+pub use crate::motion::pose::{POSE_FEATURES, POSE_JOINTS, decode_pose, encode_pose};
 pub const WALK_STRIDE: usize = 8;
 pub const OTHER_STRIDE: usize = 2;
 
@@ -38,13 +38,20 @@ fn is_walking(name: &str) -> bool {
     name.to_ascii_lowercase().contains("_walk")
 }
 
-pub fn build(dir: &Path, progress: impl Fn(usize, usize) + Sync) -> Result<(PoseSet, Summary), DataError> {
+pub fn build(
+    dir: &Path,
+    progress: impl Fn(usize, usize) + Sync,
+) -> Result<(PoseSet, Summary), DataError> {
     let files = super::report::motion_files(dir);
     if files.is_empty() {
-        return Err(DataError::new(dir.display().to_string(), "no motion files (.bvh, .amc, gzip or not) under it"));
+        return Err(DataError::new(
+            dir.display().to_string(),
+            "no motion files (.bvh, .amc, gzip or not) under it",
+        ));
     }
     let loaded = super::load_all(&files, &progress);
-    let mut set = PoseSet { poses: Vec::new(), clip: Vec::new(), validation: Vec::new(), names: Vec::new() };
+    let mut set =
+        PoseSet { poses: Vec::new(), clip: Vec::new(), validation: Vec::new(), names: Vec::new() };
     let mut summary = Summary::default();
     for (i, (f, m)) in files.iter().zip(loaded).enumerate() {
         let m = m?;
@@ -95,10 +102,23 @@ impl PoseSet {
         let f = |v: &[f32]| v.iter().flat_map(|x| x.to_le_bytes()).collect::<Vec<u8>>();
         let clip: Vec<f32> = self.clip.iter().map(|&c| c as f32).collect();
         let val: Vec<f32> = self.validation.iter().map(|&v| v as u8 as f32).collect();
-        let data = [("poses", f(&self.poses), vec![self.len(), POSE_FEATURES]), ("clip", f(&clip), vec![clip.len()]), ("validation", f(&val), vec![val.len()])];
-        let views: Vec<(String, TensorView)> = data.iter().map(|(n, b, s)| Ok((n.to_string(), TensorView::new(Dtype::F32, s.clone(), b).map_err(|e| err(e.to_string()))?))).collect::<Result<_, DataError>>()?;
+        let data = [
+            ("poses", f(&self.poses), vec![self.len(), POSE_FEATURES]),
+            ("clip", f(&clip), vec![clip.len()]),
+            ("validation", f(&val), vec![val.len()]),
+        ];
+        let views: Vec<(String, TensorView)> = data
+            .iter()
+            .map(|(n, b, s)| {
+                Ok((
+                    n.to_string(),
+                    TensorView::new(Dtype::F32, s.clone(), b).map_err(|e| err(e.to_string()))?,
+                ))
+            })
+            .collect::<Result<_, DataError>>()?;
         let meta = std::collections::HashMap::from([("names".to_string(), self.names.join("\n"))]);
-        let bytes = safetensors::tensor::serialize(views, Some(meta)).map_err(|e| err(e.to_string()))?;
+        let bytes =
+            safetensors::tensor::serialize(views, Some(meta)).map_err(|e| err(e.to_string()))?;
         if let Some(d) = path.parent() {
             let _ = std::fs::create_dir_all(d);
         }
@@ -107,23 +127,38 @@ impl PoseSet {
 
     pub fn load(path: &Path) -> Result<PoseSet, DataError> {
         let name = path.display().to_string();
-        let bytes = std::fs::read(path).map_err(|e| DataError::new(&name, format!("cannot read ({e}); build it with `choreo data poses`")))?;
-        let st = safetensors::SafeTensors::deserialize(&bytes).map_err(|e| DataError::new(&name, e.to_string()))?;
+        let bytes = std::fs::read(path).map_err(|e| {
+            DataError::new(&name, format!("cannot read ({e}); build it with `choreo data poses`"))
+        })?;
+        let st = safetensors::SafeTensors::deserialize(&bytes)
+            .map_err(|e| DataError::new(&name, e.to_string()))?;
         let get = |n: &str| -> Result<Vec<f32>, DataError> {
             let t = st.tensor(n).map_err(|e| DataError::new(&name, e.to_string()))?;
-            Ok(t.data().chunks_exact(4).map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]])).collect())
+            Ok(t.data()
+                .chunks_exact(4)
+                .map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]]))
+                .collect())
         };
         let poses = get("poses")?;
         let clip: Vec<u32> = get("clip")?.into_iter().map(|c| c as u32).collect();
         if poses.len() != clip.len() * POSE_FEATURES {
-            return Err(DataError::new(&name, format!("{} numbers for {} poses of {POSE_FEATURES}", poses.len(), clip.len())));
+            return Err(DataError::new(
+                &name,
+                format!("{} numbers for {} poses of {POSE_FEATURES}", poses.len(), clip.len()),
+            ));
         }
         let validation: Vec<bool> = get("validation")?.into_iter().map(|v| v > 0.5).collect();
         if clip.iter().any(|&c| c as usize >= validation.len()) {
             return Err(DataError::new(&name, "a pose names a clip the file does not have"));
         }
-        let (_, meta) = safetensors::SafeTensors::read_metadata(&bytes).map_err(|e| DataError::new(&name, e.to_string()))?;
-        let names = meta.metadata().as_ref().and_then(|m| m.get("names")).map(|s| s.lines().map(String::from).collect()).unwrap_or_default();
+        let (_, meta) = safetensors::SafeTensors::read_metadata(&bytes)
+            .map_err(|e| DataError::new(&name, e.to_string()))?;
+        let names = meta
+            .metadata()
+            .as_ref()
+            .and_then(|m| m.get("names"))
+            .map(|s| s.lines().map(String::from).collect())
+            .unwrap_or_default();
         Ok(PoseSet { poses, clip, validation, names })
     }
 }

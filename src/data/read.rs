@@ -7,7 +7,8 @@ use std::path::Path;
 
 pub fn text(path: &Path) -> Result<String, DataError> {
     let name = path.display().to_string();
-    let bytes = std::fs::read(path).map_err(|e| DataError::new(&name, format!("cannot read: {e}")))?;
+    let bytes =
+        std::fs::read(path).map_err(|e| DataError::new(&name, format!("cannot read: {e}")))?;
     let bytes = if bytes.starts_with(&[0x1f, 0x8b]) {
         let mut out = Vec::new();
         flate2::read::MultiGzDecoder::new(&bytes[..])

@@ -2,8 +2,8 @@
 //! (right toe joint, `eval::skate::joint_skate`, both at 30 fps) and the bone-direction error
 //! per bone.
 
-use super::retarget::retarget;
 use super::DataError;
+use super::retarget::retarget;
 use crate::body::Skeleton;
 use crate::eval::skate::joint_skate;
 use std::path::{Path, PathBuf};
@@ -25,7 +25,10 @@ impl ClipReport {
     }
 
     pub fn is_walk(&self) -> bool {
-        let name = Path::new(&self.path).file_name().map(|n| n.to_string_lossy().to_string()).unwrap_or_default();
+        let name = Path::new(&self.path)
+            .file_name()
+            .map(|n| n.to_string_lossy().to_string())
+            .unwrap_or_default();
         name.contains("_walk")
     }
 }
@@ -42,7 +45,11 @@ pub fn motion_files(dir: &Path) -> Vec<PathBuf> {
                 todo.push(p);
             } else {
                 let n = p.to_string_lossy();
-                if n.ends_with(".bvh") || n.ends_with(".bvh.gz") || n.ends_with(".amc") || n.ends_with(".amc.gz") {
+                if n.ends_with(".bvh")
+                    || n.ends_with(".bvh.gz")
+                    || n.ends_with(".amc")
+                    || n.ends_with(".amc.gz")
+                {
                     out.push(p);
                 }
             }
@@ -83,12 +90,20 @@ pub fn report_clip(path: &Path) -> Result<ClipReport, DataError> {
 /// The table printed by `choreo data report`, with a summary per source and for walks.
 pub fn render(reports: &[ClipReport], errors: &[DataError]) -> String {
     let mut s = String::new();
-    s.push_str(&format!("{:<60} {:>7} {:>10} {:>10} {:>8} {:>10}\n", "clip", "frames", "skate src", "skate ours", "added", "bone err°"));
+    s.push_str(&format!(
+        "{:<60} {:>7} {:>10} {:>10} {:>8} {:>10}\n",
+        "clip", "frames", "skate src", "skate ours", "added", "bone err°"
+    ));
     for r in reports {
         let short = r.path.rsplit('/').next().unwrap_or(&r.path);
         s.push_str(&format!(
             "{:<60} {:>7} {:>10.3} {:>10.3} {:>8.3} {:>10.2}\n",
-            short, r.frames, r.skate_source, r.skate_retargeted, r.skate_retargeted - r.skate_source, r.mean_bone_error()
+            short,
+            r.frames,
+            r.skate_source,
+            r.skate_retargeted,
+            r.skate_retargeted - r.skate_source,
+            r.mean_bone_error()
         ));
     }
     let mut groups: Vec<(&str, Vec<&ClipReport>)> = Vec::new();
@@ -103,7 +118,10 @@ pub fn render(reports: &[ClipReport], errors: &[DataError]) -> String {
         }
         let n = rs.len() as f32;
         let mean = |f: &dyn Fn(&ClipReport) -> f32| rs.iter().map(|r| f(r)).sum::<f32>() / n;
-        let max_added = rs.iter().map(|r| r.skate_retargeted - r.skate_source).fold(f32::NEG_INFINITY, f32::max);
+        let max_added = rs
+            .iter()
+            .map(|r| r.skate_retargeted - r.skate_source)
+            .fold(f32::NEG_INFINITY, f32::max);
         s.push_str(&format!(
             "  {name:<14} {:>4} clips  skate src {:.3}  ours {:.3}  added mean {:+.3} max {:+.3}  bone error mean {:.2}\n",
             rs.len(),

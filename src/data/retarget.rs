@@ -5,10 +5,10 @@
 //! +X, CMU's is a T-pose, ASF's is T-like), and none of that matters here: only positions are
 //! used.
 
-use super::maps::JointMap;
 use super::DataError;
+use super::maps::JointMap;
 use crate::body::joints::{JOINT_NAMES, PARENTS};
-use crate::body::{Skeleton, JOINTS};
+use crate::body::{JOINTS, Skeleton};
 use crate::motion::Motion;
 use glam::{Mat3, Quat, Vec3};
 
@@ -32,18 +32,32 @@ impl SourceClip {
         let first = usize::from(map.drop_first_frame && bvh.frames.len() > 1);
         let positions = (first..bvh.frames.len())
             .map(|f| {
-                bvh.world(f).0.into_iter().map(|p| {
-                    let p = p * s;
-                    if z_up { Vec3::new(p.x, p.z, -p.y) } else { p }
-                }).collect()
+                bvh.world(f)
+                    .0
+                    .into_iter()
+                    .map(|p| {
+                        let p = p * s;
+                        if z_up { Vec3::new(p.x, p.z, -p.y) } else { p }
+                    })
+                    .collect()
             })
             .collect();
-        SourceClip { name: name.to_string(), fps: bvh.fps(), joint_names: bvh.joints.iter().map(|j| j.name.clone()).collect(), positions }
+        SourceClip {
+            name: name.to_string(),
+            fps: bvh.fps(),
+            joint_names: bvh.joints.iter().map(|j| j.name.clone()).collect(),
+            positions,
+        }
     }
 }
 
 /// Where our 24 joints are in one source frame (derived joints filled in).
-fn our_points(idx: &[Option<usize>; JOINTS], tips: &[Option<usize>; 2], frame: &[Vec3], skel: &Skeleton) -> [Vec3; JOINTS] {
+fn our_points(
+    idx: &[Option<usize>; JOINTS],
+    tips: &[Option<usize>; 2],
+    frame: &[Vec3],
+    skel: &Skeleton,
+) -> [Vec3; JOINTS] {
     let mut p = [Vec3::ZERO; JOINTS];
     for j in 0..JOINTS {
         if let Some(i) = idx[j] {
@@ -122,7 +136,15 @@ pub fn retarget(clip: &SourceClip, map: &JointMap) -> Result<Retargeted, DataErr
     let mut idx = [None; JOINTS];
     for j in 0..JOINTS {
         if let Some(name) = map.joints[j] {
-            idx[j] = Some(clip.joint(name).ok_or_else(|| DataError::new(&clip.name, format!("no joint `{name}` (the {} joint map needs it for `{}`)", map.name, JOINT_NAMES[j])))?);
+            idx[j] = Some(clip.joint(name).ok_or_else(|| {
+                DataError::new(
+                    &clip.name,
+                    format!(
+                        "no joint `{name}` (the {} joint map needs it for `{}`)",
+                        map.name, JOINT_NAMES[j]
+                    ),
+                )
+            })?);
         }
     }
     let tips = map.hand_tips.map(|t| t.and_then(|n| clip.joint(n)));
@@ -131,10 +153,13 @@ pub fn retarget(clip: &SourceClip, map: &JointMap) -> Result<Retargeted, DataErr
     }
     // Our rest frames, from the same construction on the rest positions.
     let rest = skel.rest;
-    let rest_frames: [Option<Mat3>; JOINTS] = std::array::from_fn(|j| directions(j, &rest).and_then(|(a, b)| frame_of(a, b)));
+    let rest_frames: [Option<Mat3>; JOINTS] =
+        std::array::from_fn(|j| directions(j, &rest).and_then(|(a, b)| frame_of(a, b)));
     // Root scale: our leg over the source's (first frame; bone lengths do not change).
     let p0 = our_points(&idx, &tips, &clip.positions[0], skel);
     let source_leg = p0[1].distance(p0[4]) + p0[4].distance(p0[7]);
+    // Written negated so that NaN is refused too.
+    #[allow(clippy::neg_cmp_op_on_partial_ord)]
     if !(source_leg > 1e-3) {
         return Err(DataError::new(&clip.name, "the source's legs have no length"));
     }
@@ -155,7 +180,13 @@ pub fn retarget(clip: &SourceClip, map: &JointMap) -> Result<Retargeted, DataErr
                 _ => parent.map_or(Quat::IDENTITY, |q| world[q]),
             };
         }
-        let mut local: [Quat; JOINTS] = std::array::from_fn(|j| if j == 0 { world[0] } else { (world[PARENTS[j] as usize].inverse() * world[j]).normalize() });
+        let mut local: [Quat; JOINTS] = std::array::from_fn(|j| {
+            if j == 0 {
+                world[0]
+            } else {
+                (world[PARENTS[j] as usize].inverse() * world[j]).normalize()
+            }
+        });
         // Keep quaternions on one hemisphere frame to frame (no sign flips for later slerps).
         if let Some(pr) = prev {
             for j in 0..JOINTS {
@@ -183,6 +214,9 @@ pub fn retarget(clip: &SourceClip, map: &JointMap) -> Result<Retargeted, DataErr
         }
         motion.push(root, local);
     }
-    let bone_error_deg = (0..JOINTS).filter(|&j| err_n[j] > 0).map(|j| (JOINT_NAMES[j].to_string(), (err_sum[j] / err_n[j] as f64) as f32)).collect();
+    let bone_error_deg = (0..JOINTS)
+        .filter(|&j| err_n[j] > 0)
+        .map(|j| (JOINT_NAMES[j].to_string(), (err_sum[j] / err_n[j] as f64) as f32))
+        .collect();
     Ok(Retargeted { motion, bone_error_deg })
 }

@@ -16,11 +16,11 @@
 //! frames the pass must not touch (an action's approach and hold, where the hand is meant to
 //! reach the shelf).
 
+use super::obstacle::{ease_corrections, point_clear};
+use crate::body::Skeleton;
 use crate::body::joints::PARENTS;
 use crate::body::mesh::BodyMesh;
-use crate::body::Skeleton;
 use crate::motion::Motion;
-use super::obstacle::{ease_corrections, point_clear};
 use crate::nav::Grid;
 use glam::{Quat, Vec3};
 
@@ -57,7 +57,9 @@ fn fingertip_offset(mesh: &BodyMesh, skel: &Skeleton, hand: usize, wrist: usize)
     let wrist_at = skel.bind[wrist].w_axis.truncate();
     let tip = (0..mesh.positions.len())
         .filter(|&i| mesh.joints[i][0] as usize == hand && mesh.weights[i][0] > 0.95)
-        .max_by(|&a, &b| mesh.positions[a].distance(wrist_at).total_cmp(&mesh.positions[b].distance(wrist_at)));
+        .max_by(|&a, &b| {
+            mesh.positions[a].distance(wrist_at).total_cmp(&mesh.positions[b].distance(wrist_at))
+        });
     match tip {
         Some(i) => skel.bind[hand].inverse().transform_point3(mesh.positions[i]),
         None => Vec3::ZERO,
@@ -76,7 +78,12 @@ pub struct ArmReport {
 
 /// The motion with its arms turned in where they would hit `grid`'s geometry. Only frames
 /// with `touchable[f]` (all of them where `touchable` is shorter than the motion) change.
-pub fn clear_arms(m: &Motion, grid: &Grid, params: ArmClearance, touchable: &[bool]) -> (Motion, ArmReport) {
+pub fn clear_arms(
+    m: &Motion,
+    grid: &Grid,
+    params: ArmClearance,
+    touchable: &[bool],
+) -> (Motion, ArmReport) {
     let skel = Skeleton::get();
     let mesh = BodyMesh::get();
     let tips = ARMS.map(|[_, _, wrist, hand]| fingertip_offset(mesh, skel, hand, wrist));
@@ -132,25 +139,37 @@ pub fn clear_arms(m: &Motion, grid: &Grid, params: ArmClearance, touchable: &[bo
     let mut largest_turn = 0.0f32;
     for (a, arm) in ARMS.iter().enumerate() {
         let per_frame: Vec<Vec3> = needed.iter().map(|n| n[a]).collect();
-        for (f, turn) in ease_corrections(&per_frame, params.ease, &may_touch).into_iter().enumerate() {
+        for (f, turn) in
+            ease_corrections(&per_frame, params.ease, &may_touch).into_iter().enumerate()
+        {
             if turn.length() > 0.0 {
                 largest_turn = largest_turn.max(turn.length());
                 let s = arm[0];
-                out.rotations[f][s] = (Quat::from_scaled_axis(turn) * out.rotations[f][s]).normalize();
+                out.rotations[f][s] =
+                    (Quat::from_scaled_axis(turn) * out.rotations[f][s]).normalize();
             }
         }
     }
-    let frames_after = (0..n).filter(|&f| {
-        let pose = out.pose(skel, f);
-        ARMS.iter().enumerate().any(|(a, arm)| arm_points(&pose, arm, tips[a]).iter().any(|p| !free(*p)))
-    }).count();
+    let frames_after = (0..n)
+        .filter(|&f| {
+            let pose = out.pose(skel, f);
+            ARMS.iter()
+                .enumerate()
+                .any(|(a, arm)| arm_points(&pose, arm, tips[a]).iter().any(|p| !free(*p)))
+        })
+        .count();
     (out, ArmReport { frames_before, frames_after, largest_turn })
 }
 
 /// Elbow, wrist, hand and fingertip of one arm in a world pose.
 fn arm_points(pose: &crate::body::WorldPose, arm: &[usize; 4], tip: Vec3) -> [Vec3; 4] {
     let hand = arm[3];
-    [pose.positions[arm[1]], pose.positions[arm[2]], pose.positions[hand], pose.positions[hand] + pose.rotations[hand] * tip]
+    [
+        pose.positions[arm[1]],
+        pose.positions[arm[2]],
+        pose.positions[hand],
+        pose.positions[hand] + pose.rotations[hand] * tip,
+    ]
 }
 
 #[cfg(test)]

@@ -60,7 +60,10 @@ mod tests {
         assert_eq!(m.root[67].y, end.y, "only across the floor");
         for f in 0..68 {
             if end.z - before.root[f].z >= 1.0 {
-                assert_eq!(m.root[f], before.root[f], "frame {f} is more than a metre from the end");
+                assert_eq!(
+                    m.root[f], before.root[f],
+                    "frame {f} is more than a metre from the end"
+                );
             }
         }
         // Spread, not jumped: no frame moves more than a centimetre further than the one before.

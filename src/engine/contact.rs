@@ -16,7 +16,7 @@
 //! behind or ahead, and the ankles of `scripts/tour.choreo` were moved 33 cm on average.
 
 use crate::body::mesh::BodyMesh;
-use crate::body::{Skeleton, JOINTS};
+use crate::body::{JOINTS, Skeleton};
 use crate::motion::Motion;
 use glam::{Quat, Vec3};
 
@@ -61,21 +61,38 @@ pub fn lock_feet_holding(m: &Motion, floor: f32, params: FootLock, held: &[bool]
     let mut out = m.clone();
     for leg in LEGS {
         let toe = mesh.toe_tip(leg[3]);
-        let track: Vec<Vec3> = (0..m.len()).map(|f| mesh.skin_vertex(skel, &out.pose(skel, f), toe)).collect();
+        let track: Vec<Vec3> =
+            (0..m.len()).map(|f| mesh.skin_vertex(skel, &out.pose(skel, f), toe)).collect();
         let (mut offsets, planted) = corrections(&track, floor, m.fps, params, held);
         if params.swing_lift {
-            let joint: Vec<Vec3> = (0..m.len()).map(|f| out.pose(skel, f).positions[leg[3]]).collect();
+            let joint: Vec<Vec3> =
+                (0..m.len()).map(|f| out.pose(skel, f).positions[leg[3]]).collect();
             // The toe joint's floor: its height where the foot is planted (it sits above the sole).
-            let mut flat: Vec<f32> = joint.iter().zip(&planted).filter(|(_, p)| **p).map(|(j, _)| j.y).collect();
+            let mut flat: Vec<f32> =
+                joint.iter().zip(&planted).filter(|(_, p)| **p).map(|(j, _)| j.y).collect();
             flat.sort_by(f32::total_cmp);
-            let mut points = vec![super::swing::Point { track: &track, floor, clearance: &super::swing::TOE_TIP }];
+            let mut points = vec![super::swing::Point {
+                track: &track,
+                floor,
+                clearance: &super::swing::TOE_TIP,
+            }];
             if let Some(h) = flat.get(flat.len() / 2) {
-                points.push(super::swing::Point { track: &joint, floor: *h, clearance: &super::swing::TOE_JOINT });
+                points.push(super::swing::Point {
+                    track: &joint,
+                    floor: *h,
+                    clearance: &super::swing::TOE_JOINT,
+                });
             }
             let current: Vec<f32> = offsets.iter().map(|o| o.y).collect();
             // A hold is the anchor pose as the plan wants it, wherever its feet are.
-            let stays: Vec<bool> = planted.iter().enumerate().map(|(i, p)| *p || held.get(i).copied().unwrap_or(false)).collect();
-            for (o, up) in offsets.iter_mut().zip(super::swing::lift(&points, m.fps, &stays, &current)) {
+            let stays: Vec<bool> = planted
+                .iter()
+                .enumerate()
+                .map(|(i, p)| *p || held.get(i).copied().unwrap_or(false))
+                .collect();
+            for (o, up) in
+                offsets.iter_mut().zip(super::swing::lift(&points, m.fps, &stays, &current))
+            {
                 o.y += up;
             }
         }
@@ -90,11 +107,19 @@ pub fn lock_feet_holding(m: &Motion, floor: f32, params: FootLock, held: &[bool]
 
 /// Per frame, how far the foot should move: to the contact's pinned point inside a contact,
 /// fading to nothing outside; and which frames are in a contact.
-fn corrections(track: &[Vec3], floor: f32, fps: f32, params: FootLock, held: &[bool]) -> (Vec<Vec3>, Vec<bool>) {
+fn corrections(
+    track: &[Vec3],
+    floor: f32,
+    fps: f32,
+    params: FootLock,
+    held: &[bool],
+) -> (Vec<Vec3>, Vec<bool>) {
     let n = track.len();
     let is_held = |i: usize| held.get(i).copied().unwrap_or(false);
     let speed = super::swing::speed_of(track, fps);
-    let planted: Vec<bool> = (0..n).map(|i| track[i].y - floor < params.height && (speed[i] < params.speed || is_held(i))).collect();
+    let planted: Vec<bool> = (0..n)
+        .map(|i| track[i].y - floor < params.height && (speed[i] < params.speed || is_held(i)))
+        .collect();
     let mut offsets = vec![Vec3::ZERO; n];
     let mut runs = Vec::new();
     let mut f = 0;
@@ -119,7 +144,9 @@ fn corrections(track: &[Vec3], floor: f32, fps: f32, params: FootLock, held: &[b
             let after = (i..run.end).find(|&k| is_held(k));
             let pin = match (before, after) {
                 (Some(a), Some(b)) if a == b => track[i].with_y(0.0),
-                (Some(a), Some(b)) => track[a].with_y(0.0).lerp(track[b].with_y(0.0), (i - a) as f32 / (b - a) as f32),
+                (Some(a), Some(b)) => {
+                    track[a].with_y(0.0).lerp(track[b].with_y(0.0), (i - a) as f32 / (b - a) as f32)
+                }
                 (Some(k), None) | (None, Some(k)) => track[k].with_y(0.0),
                 (None, None) => glide[i - run.start],
             };
@@ -135,10 +162,14 @@ fn corrections(track: &[Vec3], floor: f32, fps: f32, params: FootLock, held: &[b
         let (lo, hi) = (prev.map_or(0, |p| p.0 + 1), next.map_or(n, |q| q.0));
         for i in lo..hi {
             offsets[i] = match (prev, next) {
-                (Some((a, oa)), Some((c, oc))) if (c - a) as f32 <= 2.0 * b => oa.lerp(oc, (i - a) as f32 / (c - a) as f32),
+                (Some((a, oa)), Some((c, oc))) if (c - a) as f32 <= 2.0 * b => {
+                    oa.lerp(oc, (i - a) as f32 / (c - a) as f32)
+                }
                 _ => {
-                    let fa = prev.map_or(Vec3::ZERO, |(a, oa)| oa * (1.0 - (i - a) as f32 / b).max(0.0));
-                    let fc = next.map_or(Vec3::ZERO, |(c, oc)| oc * (1.0 - (c - i) as f32 / b).max(0.0));
+                    let fa =
+                        prev.map_or(Vec3::ZERO, |(a, oa)| oa * (1.0 - (i - a) as f32 / b).max(0.0));
+                    let fc =
+                        next.map_or(Vec3::ZERO, |(c, oc)| oc * (1.0 - (c - i) as f32 / b).max(0.0));
                     fa + fc
                 }
             };
@@ -179,18 +210,27 @@ fn glide(track: &[Vec3], max_slide: f32) -> Vec<Vec3> {
 
 /// Two-bone IK: turn hip and knee so that the ankle moves by `offset`, and keep the ankle's
 /// world orientation (the foot moves without turning).
-fn move_foot(skel: &Skeleton, local: &mut [Quat; JOINTS], root: Vec3, [hip, knee, ankle, _]: [usize; 4], offset: Vec3) {
+fn move_foot(
+    skel: &Skeleton,
+    local: &mut [Quat; JOINTS],
+    root: Vec3,
+    [hip, knee, ankle, _]: [usize; 4],
+    offset: Vec3,
+) {
     let pose = skel.fk(root, local);
     let (a, b, c) = (pose.positions[hip], pose.positions[knee], pose.positions[ankle]);
     let target = c + offset;
     let (lab, lcb) = (a.distance(b), b.distance(c));
     let lat = a.distance(target).clamp(1e-4, lab + lcb - 1e-4);
-    let angle = |u: Vec3, v: Vec3| u.normalize_or_zero().dot(v.normalize_or_zero()).clamp(-1.0, 1.0).acos();
+    let angle =
+        |u: Vec3, v: Vec3| u.normalize_or_zero().dot(v.normalize_or_zero()).clamp(-1.0, 1.0).acos();
     let ac_ab_0 = angle(c - a, b - a);
     let ba_bc_0 = angle(a - b, c - b);
     let ac_at_0 = angle(c - a, target - a);
-    let ac_ab_1 = ((lcb * lcb - lab * lab - lat * lat) / (-2.0 * lab * lat)).clamp(-1.0, 1.0).acos();
-    let ba_bc_1 = ((lat * lat - lab * lab - lcb * lcb) / (-2.0 * lab * lcb)).clamp(-1.0, 1.0).acos();
+    let ac_ab_1 =
+        ((lcb * lcb - lab * lab - lat * lat) / (-2.0 * lab * lat)).clamp(-1.0, 1.0).acos();
+    let ba_bc_1 =
+        ((lat * lat - lab * lab - lcb * lcb) / (-2.0 * lab * lcb)).clamp(-1.0, 1.0).acos();
     // The knee bends about the axis normal to the leg's plane; a straight leg has none, so it
     // bends about the hip's own left-right axis.
     let bend = (c - a).cross(b - a);
@@ -237,10 +277,12 @@ mod tests {
         let skel = Skeleton::get();
         let mesh = BodyMesh::get();
         let toe = mesh.toe_tip(11);
-        let before: Vec<Vec3> = (0..m.len()).map(|f| mesh.skin_vertex(skel, &m.pose(skel, f), toe)).collect();
+        let before: Vec<Vec3> =
+            (0..m.len()).map(|f| mesh.skin_vertex(skel, &m.pose(skel, f), toe)).collect();
         assert!(before[0].distance(before[19]) > 0.13);
         let locked = lock_feet(&m, 0.0, FootLock::default());
-        let after: Vec<Vec3> = (0..m.len()).map(|f| mesh.skin_vertex(skel, &locked.pose(skel, f), toe)).collect();
+        let after: Vec<Vec3> =
+            (0..m.len()).map(|f| mesh.skin_vertex(skel, &locked.pose(skel, f), toe)).collect();
         for p in &after {
             assert!(p.with_y(0.0).distance(after[0].with_y(0.0)) < 2e-3, "{p} vs {}", after[0]);
             assert!(p.y > -1e-3);
@@ -260,12 +302,17 @@ mod tests {
         let mesh = BodyMesh::get();
         let toe = mesh.toe_tip(11);
         let held: Vec<bool> = (0..m.len()).map(|f| f >= 15).collect();
-        let track = |m: &Motion, f: usize| mesh.skin_vertex(skel, &m.pose(skel, f), toe).with_y(0.0);
+        let track =
+            |m: &Motion, f: usize| mesh.skin_vertex(skel, &m.pose(skel, f), toe).with_y(0.0);
         let locked = lock_feet_holding(&m, 0.0, FootLock::default(), &held);
         for f in 0..m.len() {
             // Before the hold, where its first frame has it; in the hold, where it is.
             let want = track(&m, f.max(15));
-            assert!(track(&locked, f).distance(want) < 2e-3, "frame {f}: {} vs {want}", track(&locked, f));
+            assert!(
+                track(&locked, f).distance(want) < 2e-3,
+                "frame {f}: {} vs {want}",
+                track(&locked, f)
+            );
         }
     }
 
@@ -299,12 +346,22 @@ mod tests {
         for f in 0..m.len() {
             let (was, is) = (toe(&m, f), toe(&locked, f));
             assert!(was.y < 0.005, "frame {f}: the toe skims the floor");
-            assert!(is.y > lifted - 1e-3, "frame {f}: the toe is lifted to {lifted} m, not {}", is.y);
-            assert!(is.with_y(0.0).distance(was.with_y(0.0)) < 0.01, "frame {f}: the toe is not held back");
+            assert!(
+                is.y > lifted - 1e-3,
+                "frame {f}: the toe is lifted to {lifted} m, not {}",
+                is.y
+            );
+            assert!(
+                is.with_y(0.0).distance(was.with_y(0.0)) < 0.01,
+                "frame {f}: the toe is not held back"
+            );
         }
         let no_lift = lock_feet(&m, 0.0, FootLock { swing_lift: false, ..FootLock::default() });
         for f in 0..m.len() {
-            assert_eq!(no_lift.rotations[f], m.rotations[f], "frame {f}: without the lift, left as it is");
+            assert_eq!(
+                no_lift.rotations[f], m.rotations[f],
+                "frame {f}: without the lift, left as it is"
+            );
         }
     }
 
@@ -321,7 +378,11 @@ mod tests {
         let locked = lock_feet(&m, 0.0, FootLock::default());
         for f in 0..m.len() {
             let (a, b) = (m.pose(skel, f).positions[8], locked.pose(skel, f).positions[8]);
-            assert!(a.distance(b) <= FootLock::default().max_slide + 1e-3, "frame {f}: the ankle moved {:.3} m", a.distance(b));
+            assert!(
+                a.distance(b) <= FootLock::default().max_slide + 1e-3,
+                "frame {f}: the ankle moved {:.3} m",
+                a.distance(b)
+            );
             if f > 0 {
                 let step = b.distance(locked.pose(skel, f - 1).positions[8]);
                 assert!(step < 0.03, "frame {f}: the ankle jumps {:.3} m", step);

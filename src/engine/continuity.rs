@@ -14,7 +14,11 @@ use crate::motion::Motion;
 use glam::{Quat, Vec3};
 
 /// A pose one frame on from `b` at the mean velocity of the `k` frames from `a` to `b`.
-fn extrapolate(a: (Vec3, &[Quat; JOINTS]), b: (Vec3, &[Quat; JOINTS]), k: usize) -> (Vec3, [Quat; JOINTS]) {
+fn extrapolate(
+    a: (Vec3, &[Quat; JOINTS]),
+    b: (Vec3, &[Quat; JOINTS]),
+    k: usize,
+) -> (Vec3, [Quat; JOINTS]) {
     let k = k.max(1) as f32;
     let root = b.0 + (b.0 - a.0) / k;
     let rot = std::array::from_fn(|j| {
@@ -29,7 +33,10 @@ fn extrapolate(a: (Vec3, &[Quat; JOINTS]), b: (Vec3, &[Quat; JOINTS]), k: usize)
 
 /// The correction that turns `from` into `to`: a root offset and, per joint, the local
 /// rotation that multiplies `from`'s on the right.
-fn difference(from: (Vec3, &[Quat; JOINTS]), to: (Vec3, &[Quat; JOINTS])) -> (Vec3, [Quat; JOINTS]) {
+fn difference(
+    from: (Vec3, &[Quat; JOINTS]),
+    to: (Vec3, &[Quat; JOINTS]),
+) -> (Vec3, [Quat; JOINTS]) {
     let rot = std::array::from_fn(|j| {
         let q = (from.1[j].inverse() * to.1[j]).normalize();
         // The short way round.
@@ -68,7 +75,11 @@ pub fn join(before: &Motion, infilled: &mut Motion, target: (Vec3, &[Quat; JOINT
     // frame-to-frame noise.
     let start = carry_on(before, (infilled.root[0], &infilled.rotations[0]));
     let k = VELOCITY_FRAMES.min(n - 1);
-    let expected_target = extrapolate((infilled.root[n - 1 - k], &infilled.rotations[n - 1 - k]), (infilled.root[n - 1], &infilled.rotations[n - 1]), k);
+    let expected_target = extrapolate(
+        (infilled.root[n - 1 - k], &infilled.rotations[n - 1 - k]),
+        (infilled.root[n - 1], &infilled.rotations[n - 1]),
+        k,
+    );
     let end = difference((expected_target.0, &expected_target.1), target);
     let frames = FADE_FRAMES.clamp(1, n);
     for i in 0..n {
@@ -88,7 +99,11 @@ pub fn join(before: &Motion, infilled: &mut Motion, target: (Vec3, &[Quat; JOINT
 fn carry_on(before: &Motion, first: (Vec3, &[Quat; JOINTS])) -> (Vec3, [Quat; JOINTS]) {
     let b = before.len();
     let k = VELOCITY_FRAMES.min(b - 1);
-    let expected = extrapolate((before.root[b - 1 - k], &before.rotations[b - 1 - k]), (before.root[b - 1], &before.rotations[b - 1]), k);
+    let expected = extrapolate(
+        (before.root[b - 1 - k], &before.rotations[b - 1 - k]),
+        (before.root[b - 1], &before.rotations[b - 1]),
+        k,
+    );
     difference(first, (expected.0, &expected.1))
 }
 
@@ -142,29 +157,46 @@ mod tests {
     fn a_gap_at_either_end_is_closed_at_constant_velocity() {
         // Before: moving +0.1 m/frame along X, ending at x = 0. The infilled frames jump 0.5 m
         // ahead and halt 0.3 m short of a target at x = 2.
-        let before = motion(&[still(Vec3::new(-0.1, 1.0, 0.0), 0.0), still(Vec3::new(0.0, 1.0, 0.0), 0.0)]);
-        let mut infilled = motion(&(0..10).map(|i| still(Vec3::new(0.6 + 0.1 * i as f32, 1.0, 0.0), 0.0)).collect::<Vec<_>>());
+        let before =
+            motion(&[still(Vec3::new(-0.1, 1.0, 0.0), 0.0), still(Vec3::new(0.0, 1.0, 0.0), 0.0)]);
+        let mut infilled = motion(
+            &(0..10)
+                .map(|i| still(Vec3::new(0.6 + 0.1 * i as f32, 1.0, 0.0), 0.0))
+                .collect::<Vec<_>>(),
+        );
         let target = still(Vec3::new(2.0, 1.0, 0.0), 0.0);
         join(&before, &mut infilled, (target.0, &target.1));
-        assert!((infilled.root[0].x - 0.1).abs() < 1e-5, "first frame carries on from the seed: {}", infilled.root[0].x);
+        assert!(
+            (infilled.root[0].x - 0.1).abs() < 1e-5,
+            "first frame carries on from the seed: {}",
+            infilled.root[0].x
+        );
         let last = infilled.root[9].x;
-        assert!((2.0 - last - (last - infilled.root[8].x)).abs() < 0.05, "the last step leads into the target: {last}");
+        assert!(
+            (2.0 - last - (last - infilled.root[8].x)).abs() < 0.05,
+            "the last step leads into the target: {last}"
+        );
         // In between, it only moves forwards.
         assert!(infilled.root.windows(2).all(|w| w[1].x > w[0].x));
     }
 
     #[test]
     fn a_carry_closes_the_gap_to_new_frames_and_fades_out() {
-        let before = motion(&[still(Vec3::new(-0.1, 1.0, 0.0), 0.0), still(Vec3::new(0.0, 1.0, 0.0), 0.0)]);
+        let before =
+            motion(&[still(Vec3::new(-0.1, 1.0, 0.0), 0.0), still(Vec3::new(0.0, 1.0, 0.0), 0.0)]);
         // New frames start 0.5 m ahead, turned 0.4 rad, and walk on at 0.1 m/frame.
-        let mut c = Carry::new(&before, (Vec3::new(0.6, 1.0, 0.0), &still(Vec3::ZERO, 0.4).1)).unwrap();
+        let mut c =
+            Carry::new(&before, (Vec3::new(0.6, 1.0, 0.0), &still(Vec3::ZERO, 0.4).1)).unwrap();
         let mut xs = Vec::new();
         for i in 0..20 {
             let (mut root, mut rot) = still(Vec3::new(0.6 + 0.1 * i as f32, 1.0, 0.0), 0.4);
             let corrected = c.correct(&mut root, &mut rot);
             assert_eq!(corrected, i < FADE_FRAMES);
             if i == 0 {
-                assert!((root.x - 0.1).abs() < 1e-5 && rot[3].angle_between(Quat::IDENTITY) < 1e-4, "the first frame carries on");
+                assert!(
+                    (root.x - 0.1).abs() < 1e-5 && rot[3].angle_between(Quat::IDENTITY) < 1e-4,
+                    "the first frame carries on"
+                );
             }
             xs.push(root.x);
         }

@@ -7,16 +7,16 @@
 //! `smooth`, `sidestep`, `contact` with `swing`, `arms`; `obstacle` holds what the clearance
 //! passes share).
 
-pub mod run;
-pub mod passes;
-pub mod walk;
-pub mod pursuit;
-pub mod arrival;
 pub mod arms;
-pub mod obstacle;
-pub mod sidestep;
+pub mod arrival;
 pub mod contact;
-pub mod swing;
 pub mod continuity;
+pub mod obstacle;
+pub mod passes;
+pub mod pursuit;
+pub mod run;
+pub mod sidestep;
 pub mod smooth;
+pub mod swing;
 pub mod transition;
+pub mod walk;

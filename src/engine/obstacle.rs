@@ -43,10 +43,15 @@ pub fn distance_to_untouchable(n: usize, may_touch: &dyn Fn(usize) -> bool) -> V
 /// motion eases into and out of them: each frame takes the strongest nearby correction,
 /// weighted by a cosine fall-off over `ease` frames, faded to nothing towards the frames it
 /// may not touch (which keep a zero correction).
-pub fn ease_corrections(needed: &[Vec3], ease: usize, may_touch: &dyn Fn(usize) -> bool) -> Vec<Vec3> {
+pub fn ease_corrections(
+    needed: &[Vec3],
+    ease: usize,
+    may_touch: &dyn Fn(usize) -> bool,
+) -> Vec<Vec3> {
     let n = needed.len();
     let ease = ease as isize;
-    let weight = |d: isize| 0.5 * (1.0 + (std::f32::consts::PI * d as f32 / (ease + 1) as f32).cos());
+    let weight =
+        |d: isize| 0.5 * (1.0 + (std::f32::consts::PI * d as f32 / (ease + 1) as f32).cos());
     let guard = distance_to_untouchable(n, may_touch);
     (0..n)
         .map(|f| {

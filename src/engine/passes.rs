@@ -14,9 +14,9 @@
 //! 4. **arm clearance** (`arms`): an arm that would swing into a wall turned in at the shoulder
 //!    (needs the scene).
 
-use super::arms::{clear_arms, ArmClearance};
-use super::contact::{lock_feet_holding, FootLock};
-use super::sidestep::{sidestep, Sidestep};
+use super::arms::{ArmClearance, clear_arms};
+use super::contact::{FootLock, lock_feet_holding};
+use super::sidestep::{Sidestep, sidestep};
 use crate::motion::Motion;
 use crate::nav::Grid;
 use serde::{Deserialize, Serialize};
@@ -77,7 +77,11 @@ impl Pass for Smoothing {
             smoothed.root[f + k] = all.root[f + k];
             smoothed.rotations[f + k] = all.rotations[f + k];
         }
-        Motion { fps: smoothed.fps, root: smoothed.root[k..].to_vec(), rotations: smoothed.rotations[k..].to_vec() }
+        Motion {
+            fps: smoothed.fps,
+            root: smoothed.root[k..].to_vec(),
+            rotations: smoothed.rotations[k..].to_vec(),
+        }
     }
 }
 
@@ -126,13 +130,19 @@ pub struct Passes {
 
 impl Default for Passes {
     fn default() -> Self {
-        Passes { smoothing: Some(Smoothing::default()), sidestep: Some(Sidestep::default()), foot_lock: Some(FootLock::default()), arm_clearance: Some(ArmClearance::default()) }
+        Passes {
+            smoothing: Some(Smoothing::default()),
+            sidestep: Some(Sidestep::default()),
+            foot_lock: Some(FootLock::default()),
+            arm_clearance: Some(ArmClearance::default()),
+        }
     }
 }
 
 impl Passes {
     /// None of them: the networks' own frames.
-    pub const NONE: Passes = Passes { smoothing: None, sidestep: None, foot_lock: None, arm_clearance: None };
+    pub const NONE: Passes =
+        Passes { smoothing: None, sidestep: None, foot_lock: None, arm_clearance: None };
 
     /// The passes that run, in order.
     pub fn pipeline(&self) -> Vec<&dyn Pass> {

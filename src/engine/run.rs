@@ -7,16 +7,17 @@
 
 use super::passes::{self, Passes};
 use super::transition::TransModel;
-use super::walk::{follow, place_seed, seed_walk, WalkModel, WalkParams};
+use super::walk::{WalkModel, WalkParams, follow, place_seed, seed_walk};
 use crate::motion::Motion;
 use crate::nav::{Goal, Grid};
 use crate::plan::{Plan, Step};
 use glam::{Quat, Vec3};
 
-
 #[derive(Debug, thiserror::Error)]
 pub enum EngineError {
-    #[error("line {line}: {what} needs TransNet (transitions into and out of poses), and these models have none")]
+    #[error(
+        "line {line}: {what} needs TransNet (transitions into and out of poses), and these models have none"
+    )]
     NotBuilt { line: usize, what: String },
     #[error("line {line}: `{action}` has no anchor pose in the plan (compiled without anchors?)")]
     NoAnchor { line: usize, action: String },
@@ -25,7 +26,6 @@ pub enum EngineError {
     #[error("{0}")]
     Net(#[from] candle_core::Error),
 }
-
 
 /// The motion of a plan, and which frames animate which statement.
 pub struct Performance {
@@ -166,7 +166,12 @@ fn along_path(w: &crate::plan::Walk, distance: f32, fallback: Vec3) -> (Vec3, Ve
         left -= len;
     }
     let end = *points.last().expect("at least one point");
-    let dir = points.windows(2).rev().map(|s| (s[1] - s[0]).with_y(0.0)).find(|d| d.length() > 1e-6).map_or(fallback, |d| d.normalize());
+    let dir = points
+        .windows(2)
+        .rev()
+        .map(|s| (s[1] - s[0]).with_y(0.0))
+        .find(|d| d.length() > 1e-6)
+        .map_or(fallback, |d| d.normalize());
     (end, dir)
 }
 
@@ -177,20 +182,36 @@ struct WalkStart {
     walking: Motion,
 }
 
-fn start_walking(all: &Motion, trans: &TransModel, walking: &Motion, w: &crate::plan::Walk, facing: Vec3) -> Result<WalkStart, EngineError> {
+fn start_walking(
+    all: &Motion,
+    trans: &TransModel,
+    walking: &Motion,
+    w: &crate::plan::Walk,
+    facing: Vec3,
+) -> Result<WalkStart, EngineError> {
     // WalkNet goes on from a window of the data's walking, at its pace.
     let (at, along) = along_path(w, WALK_OUT.min(0.5 * w.length), facing);
     let stride = walking.root[walking.len() - 1].with_y(0.0).distance(walking.root[0].with_y(0.0));
     let placed = place_seed(walking, at + along * stride, along);
     let transition = trans.transition(all, placed.root[0], &placed.rotations[0])?;
-    Ok(WalkStart { transition, walking: Motion { fps: placed.fps, root: placed.root[1..].to_vec(), rotations: placed.rotations[1..].to_vec() } })
+    Ok(WalkStart {
+        transition,
+        walking: Motion {
+            fps: placed.fps,
+            root: placed.root[1..].to_vec(),
+            rotations: placed.rotations[1..].to_vec(),
+        },
+    })
 }
 
 /// A pose in the scene: pelvis position and local rotations.
 type Pose = (Vec3, [Quat; crate::body::JOINTS]);
 
 fn anchor_pose(a: &crate::plan::Act) -> Result<Pose, EngineError> {
-    let anchor = a.anchor.as_ref().ok_or_else(|| EngineError::NoAnchor { line: a.line, action: a.action.clone() })?;
+    let anchor = a
+        .anchor
+        .as_ref()
+        .ok_or_else(|| EngineError::NoAnchor { line: a.line, action: a.action.clone() })?;
     let mut rot = [Quat::IDENTITY; crate::body::JOINTS];
     for (j, q) in anchor.rotations.iter().take(crate::body::JOINTS).enumerate() {
         rot[j] = Quat::from_xyzw(q[0], q[1], q[2], q[3]).normalize();
@@ -211,9 +232,17 @@ fn standing_pose_at(at: Vec3, facing: Vec3, floor: f32) -> Result<Pose, EngineEr
     let facing = facing.with_y(0.0).normalize_or(Vec3::Z);
     let right = Vec3::Y.cross(facing).normalize_or(Vec3::X) * -1.0;
     let b = crate::body::dimensions::MAKEHUMAN;
-    let keypoints = vec![(0, here + Vec3::Y * b.pelvis_height), (10, here - right * 0.11), (11, here + right * 0.11)];
+    let keypoints = vec![
+        (0, here + Vec3::Y * b.pelvis_height),
+        (10, here - right * 0.11),
+        (11, here + right * 0.11),
+    ];
     let prior = crate::ik::Prior::shipped()?;
-    let s = crate::ik::solve(prior, &crate::ik::Problem { keypoints, facing, floor, seat: None, seed: None }, &crate::ik::Options::default())?;
+    let s = crate::ik::solve(
+        prior,
+        &crate::ik::Problem { keypoints, facing, floor, seat: None, seed: None },
+        &crate::ik::Options::default(),
+    )?;
     Ok((s.root, s.rotations))
 }
 
@@ -228,12 +257,23 @@ const TURN_PER_POSE: f32 = std::f32::consts::FRAC_PI_2;
 
 /// Turn the body where it stands at `at`, from facing `from` to facing `to`, with TransNet
 /// transitions into standing poses a quarter turn or less apart, the way it is shortest.
-fn turn_on_the_spot(all: &mut Motion, trans: &TransModel, at: Vec3, from: Vec3, to: Vec3, floor: f32) -> Result<(), EngineError> {
+fn turn_on_the_spot(
+    all: &mut Motion,
+    trans: &TransModel,
+    at: Vec3,
+    from: Vec3,
+    to: Vec3,
+    floor: f32,
+) -> Result<(), EngineError> {
     let (from, to) = (from.with_y(0.0).normalize_or(Vec3::Z), to.with_y(0.0).normalize_or(Vec3::Z));
     let angle = from.cross(to).y.signum() * from.angle_between(to);
     let poses = (angle.abs() / TURN_PER_POSE).ceil().max(1.0) as usize;
     for p in 1..=poses {
-        let facing = if p == poses { to } else { Quat::from_rotation_y(angle * p as f32 / poses as f32) * from };
+        let facing = if p == poses {
+            to
+        } else {
+            Quat::from_rotation_y(angle * p as f32 / poses as f32) * from
+        };
         let (r, q) = standing_pose_at(at, facing, floor)?;
         let t = trans.transition(all, r, &q)?;
         append(all, t);
@@ -248,19 +288,37 @@ fn append(all: &mut Motion, m: Motion) {
 
 /// The motion of `plan`. `obstacles`, the walking grid of the plan's scene, is what the arms
 /// keep clear of (the plan's paths already keep the body clear of it).
-pub fn run(plan: &Plan, models: &Models, params: EngineParams, obstacles: Option<&Grid>) -> Result<Performance, EngineError> {
+pub fn run(
+    plan: &Plan,
+    models: &Models,
+    params: EngineParams,
+    obstacles: Option<&Grid>,
+) -> Result<Performance, EngineError> {
     run_reporting(plan, models, params, obstacles, |_, _| {})
 }
 
 /// `run`, calling `progress(i, steps)` as it starts the plan's step `i` (and with `i = steps`
 /// when only the passes over the frames are left).
-pub fn run_reporting(plan: &Plan, models: &Models, params: EngineParams, obstacles: Option<&Grid>, mut progress: impl FnMut(usize, usize)) -> Result<Performance, EngineError> {
+pub fn run_reporting(
+    plan: &Plan,
+    models: &Models,
+    params: EngineParams,
+    obstacles: Option<&Grid>,
+    mut progress: impl FnMut(usize, usize),
+) -> Result<Performance, EngineError> {
     // Refuse before spending any time on the walks.
     if models.trans.is_none() {
         for step in &plan.steps {
             match step {
-                Step::Act(a) => return Err(EngineError::NotBuilt { line: a.line, what: format!("`{}`", a.action) }),
-                Step::Wait(w) => return Err(EngineError::NotBuilt { line: w.line, what: "`wait`".into() }),
+                Step::Act(a) => {
+                    return Err(EngineError::NotBuilt {
+                        line: a.line,
+                        what: format!("`{}`", a.action),
+                    });
+                }
+                Step::Wait(w) => {
+                    return Err(EngineError::NotBuilt { line: w.line, what: "`wait`".into() });
+                }
                 Step::Walk(_) => {}
             }
         }
@@ -300,9 +358,12 @@ pub fn run_reporting(plan: &Plan, models: &Models, params: EngineParams, obstacl
             _ => false,
         };
         match step {
-            Step::Walk(w) if (!moving || turns) && w.length < SHORT_WALK && models.trans.is_some() => {
+            Step::Walk(w)
+                if (!moving || turns) && w.length < SHORT_WALK && models.trans.is_some() =>
+            {
                 let trans = models.trans.as_ref().expect("matched");
-                let (r, q) = standing_pose_at(Vec3::from_array(w.to), Vec3::from_array(w.facing), floor)?;
+                let (r, q) =
+                    standing_pose_at(Vec3::from_array(w.to), Vec3::from_array(w.facing), floor)?;
                 let t = trans.transition(&all, r, &q)?;
                 append(&mut all, t);
                 mark(&mut phases, w.line, PhaseKind::Step, begin, all.len());
@@ -314,7 +375,9 @@ pub fn run_reporting(plan: &Plan, models: &Models, params: EngineParams, obstacl
                 // From a standstill (a wait, the end of a pose) a walk starts as a walk after
                 // an action does: WalkNet handed still frames does not walk off from them.
                 let mut walking_from = begin;
-                if (!moving || turns) && let Some(trans) = models.trans.as_ref() {
+                if (!moving || turns)
+                    && let Some(trans) = models.trans.as_ref()
+                {
                     if turns {
                         // Round to face the way the walking it turns into will go.
                         let (_, along) = along_path(w, WALK_OUT.min(0.5 * w.length), heading(&all));
@@ -324,7 +387,13 @@ pub fn run_reporting(plan: &Plan, models: &Models, params: EngineParams, obstacl
                     let facing = heading(&all);
                     let walk = start_walking(&all, trans, &walking, w, facing)?;
                     append(&mut all, walk.transition);
-                    mark(&mut phases, w.line, if turns { PhaseKind::Turn } else { PhaseKind::Out }, begin, all.len());
+                    mark(
+                        &mut phases,
+                        w.line,
+                        if turns { PhaseKind::Turn } else { PhaseKind::Out },
+                        begin,
+                        all.len(),
+                    );
                     walking_from = all.len();
                     append(&mut all, walk.walking);
                 }
@@ -334,7 +403,11 @@ pub fn run_reporting(plan: &Plan, models: &Models, params: EngineParams, obstacl
                 mark(&mut phases, w.line, PhaseKind::Walk, walking_from, all.len());
                 segments.push(Segment { line: w.line, frames: begin - k..all.len() - k });
                 if reached < goals.len() {
-                    return Err(EngineError::Stuck { line: w.line, goal: reached + 1, goals: goals.len() });
+                    return Err(EngineError::Stuck {
+                        line: w.line,
+                        goal: reached + 1,
+                        goals: goals.len(),
+                    });
                 }
                 standing = false;
                 moving = true;
@@ -361,12 +434,21 @@ pub fn run_reporting(plan: &Plan, models: &Models, params: EngineParams, obstacl
                     Some(Step::Walk(next)) => {
                         // A walk that sets off behind the action's facing starts with a turn on
                         // the spot where the body stands.
-                        let facing = Vec3::from_array(a.facing).with_y(0.0).normalize_or(heading(&all));
+                        let facing =
+                            Vec3::from_array(a.facing).with_y(0.0).normalize_or(heading(&all));
                         let (_, along) = along_path(next, WALK_OUT.min(0.5 * next.length), facing);
                         if facing.angle_between(along) > SHARP_TURN {
-                            turn_on_the_spot(&mut all, trans, Vec3::from_array(a.stand), facing, along, floor)?;
+                            turn_on_the_spot(
+                                &mut all,
+                                trans,
+                                Vec3::from_array(a.stand),
+                                facing,
+                                along,
+                                floor,
+                            )?;
                         }
-                        let walk = start_walking(&all, trans, &walking, next, Vec3::from_array(a.facing))?;
+                        let walk =
+                            start_walking(&all, trans, &walking, next, Vec3::from_array(a.facing))?;
                         append(&mut all, walk.transition);
                         mark(&mut phases, a.line, PhaseKind::Out, out_from, all.len());
                         walk_in = Some(all.len());
@@ -413,7 +495,9 @@ pub fn run_reporting(plan: &Plan, models: &Models, params: EngineParams, obstacl
     // is bent onto it, `arrival`), facing the way the plan says.
     if !standing && let Some(trans) = models.trans.as_ref() {
         let (r, q) = match plan.steps.last() {
-            Some(Step::Walk(w)) => standing_pose_at(Vec3::from_array(w.to), Vec3::from_array(w.facing), floor)?,
+            Some(Step::Walk(w)) => {
+                standing_pose_at(Vec3::from_array(w.to), Vec3::from_array(w.facing), floor)?
+            }
             _ => standing_pose(&all, floor)?,
         };
         let t = trans.transition(&all, r, &q)?;
@@ -426,14 +510,28 @@ pub fn run_reporting(plan: &Plan, models: &Models, params: EngineParams, obstacl
         }
     }
     progress(plan.steps.len(), plan.steps.len());
-    let lead_in = Motion { fps: all.fps, root: all.root[..k].to_vec(), rotations: all.rotations[..k].to_vec() };
-    let generated = Motion { fps: all.fps, root: all.root[k..].to_vec(), rotations: all.rotations[k..].to_vec() };
+    let lead_in = Motion {
+        fps: all.fps,
+        root: all.root[..k].to_vec(),
+        rotations: all.rotations[..k].to_vec(),
+    };
+    let generated = Motion {
+        fps: all.fps,
+        root: all.root[k..].to_vec(),
+        rotations: all.rotations[k..].to_vec(),
+    };
     let mut held = vec![false; generated.len()];
     for ph in phases.iter().filter(|ph| ph.kind == PhaseKind::Hold) {
         held[ph.frames.clone()].iter_mut().for_each(|h| *h = true);
     }
     let engine_placed = engine_placed(&phases, generated.len());
-    let cx = passes::Context { lead_in: &lead_in, floor: plan.scene.floor_height, obstacles, held: &held, engine_placed: &engine_placed };
+    let cx = passes::Context {
+        lead_in: &lead_in,
+        floor: plan.scene.floor_height,
+        obstacles,
+        held: &held,
+        engine_placed: &engine_placed,
+    };
     let motion = passes::apply(generated, &cx, &params.passes);
     Ok(Performance { motion, segments, phases })
 }
@@ -445,7 +543,9 @@ fn engine_placed(phases: &[Phase], frames: usize) -> Vec<bool> {
     let mut may = vec![true; frames];
     for (i, ph) in phases.iter().enumerate() {
         let after_hold = i > 0 && phases[i - 1].kind == PhaseKind::Hold;
-        if matches!(ph.kind, PhaseKind::Into | PhaseKind::Hold) || (ph.kind == PhaseKind::Out && after_hold) {
+        if matches!(ph.kind, PhaseKind::Into | PhaseKind::Hold)
+            || (ph.kind == PhaseKind::Out && after_hold)
+        {
             may[ph.frames.clone()].iter_mut().for_each(|m| *m = false);
         }
     }
@@ -456,7 +556,14 @@ fn engine_placed(phases: &[Phase], frames: usize) -> Vec<bool> {
 /// up (towards the object it walked to), which can be across the path; WalkNet arrives along
 /// the path instead, and turning to face the object is the transition's job.
 fn walking_goals(w: &crate::plan::Walk) -> Vec<Goal> {
-    let mut goals: Vec<Goal> = w.goals.iter().map(|g| Goal { position: Vec3::from_array(g.position), tangent: Vec3::from_array(g.tangent) }).collect();
+    let mut goals: Vec<Goal> = w
+        .goals
+        .iter()
+        .map(|g| Goal {
+            position: Vec3::from_array(g.position),
+            tangent: Vec3::from_array(g.tangent),
+        })
+        .collect();
     let from = goals.len().checked_sub(2).map_or(Vec3::from_array(w.from), |i| goals[i].position);
     if let Some(last) = goals.last_mut() {
         let along = (last.position - from).with_y(0.0);

@@ -24,10 +24,10 @@
 //! not touch (an action's approach and hold, where the body is where the action put it) keep
 //! no offset.
 
+use super::obstacle::point_clear;
 use crate::body::Skeleton;
 use crate::motion::Motion;
 use crate::nav::Grid;
-use super::obstacle::point_clear;
 use glam::Vec3;
 
 #[derive(Clone, Copy, Debug, serde::Serialize, serde::Deserialize, PartialEq)]
@@ -83,24 +83,44 @@ pub struct SidestepReport {
 
 /// The motion moved aside where its body would be in `grid`'s geometry. Only frames with
 /// `touchable[f]` (all of them where `touchable` is shorter than the motion) change.
-pub fn sidestep(m: &Motion, grid: &Grid, params: Sidestep, touchable: &[bool]) -> (Motion, SidestepReport) {
+pub fn sidestep(
+    m: &Motion,
+    grid: &Grid,
+    params: Sidestep,
+    touchable: &[bool],
+) -> (Motion, SidestepReport) {
     let body = Body { grid, margin: params.margin, skel: Skeleton::get() };
     let may_touch = |f: usize| touchable.get(f).copied().unwrap_or(true);
     let n = m.len();
     let hit = body.touching_frames(m);
     let movable: Vec<usize> = hit.iter().copied().filter(|&f| may_touch(f)).collect();
-    let across: Vec<Vec3> = m.rotations.iter().map(|r| Vec3::Y.cross((r[0] * Vec3::Z).with_y(0.0)).normalize_or(Vec3::X)).collect();
+    let across: Vec<Vec3> = m
+        .rotations
+        .iter()
+        .map(|r| Vec3::Y.cross((r[0] * Vec3::Z).with_y(0.0)).normalize_or(Vec3::X))
+        .collect();
     let steps = (params.max_shift / STEP).floor() as usize;
     let mut offset = vec![0.0f32; n];
     for stretch in stretches(&movable, 2 * params.ease) {
-        let frames = stretch[0].saturating_sub(params.ease)..(stretch[stretch.len() - 1] + params.ease + 1).min(n);
-        let cost: Vec<Vec<f32>> = frames.clone().map(|f| {
-            let points = body.points(m, f);
-            (0..=2 * steps).map(|k| {
-                let t = (k as f32 - steps as f32) * STEP;
-                if !may_touch(f) && k != steps { f32::INFINITY } else { body.touching(&points, across[f] * t) + HOLD_COST * (k as f32 - steps as f32).abs() }
-            }).collect()
-        }).collect();
+        let frames = stretch[0].saturating_sub(params.ease)
+            ..(stretch[stretch.len() - 1] + params.ease + 1).min(n);
+        let cost: Vec<Vec<f32>> = frames
+            .clone()
+            .map(|f| {
+                let points = body.points(m, f);
+                (0..=2 * steps)
+                    .map(|k| {
+                        let t = (k as f32 - steps as f32) * STEP;
+                        if !may_touch(f) && k != steps {
+                            f32::INFINITY
+                        } else {
+                            body.touching(&points, across[f] * t)
+                                + HOLD_COST * (k as f32 - steps as f32).abs()
+                        }
+                    })
+                    .collect()
+            })
+            .collect();
         let pinned_start = frames.start > 0;
         let pinned_end = frames.end < n;
         for (f, k) in frames.clone().zip(cheapest_offsets(&cost, steps, pinned_start, pinned_end)) {
@@ -109,7 +129,11 @@ pub fn sidestep(m: &Motion, grid: &Grid, params: Sidestep, touchable: &[bool]) -
     }
     // Rounded, but never below the chosen offset where that clears the body (at the corners
     // of a plateau).
-    let offset: Vec<f32> = super::smooth::smooth_series(&offset, SMOOTHING).into_iter().zip(&offset).map(|(s, o)| if s * o >= 0.0 && o.abs() > s.abs() { *o } else { s }).collect();
+    let offset: Vec<f32> = super::smooth::smooth_series(&offset, SMOOTHING)
+        .into_iter()
+        .zip(&offset)
+        .map(|(s, o)| if s * o >= 0.0 && o.abs() > s.abs() { *o } else { s })
+        .collect();
     let mut out = m.clone();
     for f in (0..n).filter(|&f| may_touch(f)) {
         out.root[f] += across[f] * offset[f];
@@ -137,10 +161,19 @@ impl Body<'_> {
     /// How much `points` moved by `shift` touch: `INSIDE` for each joint in geometry, 1 for
     /// each only within the margin of it.
     fn touching(&self, points: &[Vec3], shift: Vec3) -> f32 {
-        points.iter().map(|p| {
-            let p = *p + shift;
-            if self.grid.is_inside(p) { INSIDE } else if point_clear(self.grid, p, self.margin) { 0.0 } else { 1.0 }
-        }).sum()
+        points
+            .iter()
+            .map(|p| {
+                let p = *p + shift;
+                if self.grid.is_inside(p) {
+                    INSIDE
+                } else if point_clear(self.grid, p, self.margin) {
+                    0.0
+                } else {
+                    1.0
+                }
+            })
+            .sum()
     }
 
     fn touching_frames(&self, m: &Motion) -> Vec<usize> {
@@ -164,17 +197,28 @@ fn stretches(frames: &[usize], gap: usize) -> Vec<Vec<usize>> {
 /// minimises the summed costs plus `MOVE_COST` per squared step of change between frames,
 /// changing by at most `MAX_STEPS_PER_FRAME` a frame; starting (ending) from no offset on the
 /// frame before (after) where `pinned_start` (`pinned_end`).
-fn cheapest_offsets(cost: &[Vec<f32>], zero: usize, pinned_start: bool, pinned_end: bool) -> Vec<usize> {
+fn cheapest_offsets(
+    cost: &[Vec<f32>],
+    zero: usize,
+    pinned_start: bool,
+    pinned_end: bool,
+) -> Vec<usize> {
     let (n, states) = (cost.len(), cost.first().map_or(0, |c| c.len()));
     if n == 0 {
         return Vec::new();
     }
     let reachable = |from: usize, to: usize| from.abs_diff(to) <= MAX_STEPS_PER_FRAME;
     let move_cost = |from: usize, to: usize| MOVE_COST * (from.abs_diff(to) as f32).powi(2);
-    let mut total: Vec<f32> = (0..states).map(|k| {
-        let entry = if pinned_start { if reachable(zero, k) { move_cost(zero, k) } else { f32::INFINITY } } else { 0.0 };
-        entry + cost[0][k]
-    }).collect();
+    let mut total: Vec<f32> = (0..states)
+        .map(|k| {
+            let entry = if pinned_start {
+                if reachable(zero, k) { move_cost(zero, k) } else { f32::INFINITY }
+            } else {
+                0.0
+            };
+            entry + cost[0][k]
+        })
+        .collect();
     let mut back = vec![vec![0usize; states]; n];
     for f in 1..n {
         let mut next = vec![f32::INFINITY; states];
@@ -192,8 +236,16 @@ fn cheapest_offsets(cost: &[Vec<f32>], zero: usize, pinned_start: bool, pinned_e
         }
         total = next;
     }
-    let exit = |k: usize| if pinned_end { if reachable(k, zero) { move_cost(k, zero) } else { f32::INFINITY } } else { 0.0 };
-    let mut k = (0..states).min_by(|&a, &b| (total[a] + exit(a)).total_cmp(&(total[b] + exit(b)))).unwrap_or(zero);
+    let exit = |k: usize| {
+        if pinned_end {
+            if reachable(k, zero) { move_cost(k, zero) } else { f32::INFINITY }
+        } else {
+            0.0
+        }
+    };
+    let mut k = (0..states)
+        .min_by(|&a, &b| (total[a] + exit(a)).total_cmp(&(total[b] + exit(b))))
+        .unwrap_or(zero);
     let mut path = vec![0; n];
     for f in (0..n).rev() {
         path[f] = k;
@@ -214,7 +266,19 @@ mod tests {
 
     /// Offsets -2..=2 (index 2 is none); `wall` frames touch at offsets below +2.
     fn costs(frames: usize, wall: std::ops::Range<usize>) -> Vec<Vec<f32>> {
-        (0..frames).map(|f| (0..5).map(|k| if wall.contains(&f) && k < 4 { INSIDE } else { HOLD_COST * (k as f32 - 2.0).abs() }).collect()).collect()
+        (0..frames)
+            .map(|f| {
+                (0..5)
+                    .map(|k| {
+                        if wall.contains(&f) && k < 4 {
+                            INSIDE
+                        } else {
+                            HOLD_COST * (k as f32 - 2.0).abs()
+                        }
+                    })
+                    .collect()
+            })
+            .collect()
     }
 
     #[test]

@@ -12,12 +12,21 @@ use glam::Vec3;
 /// (m/s), linear between the points: the 10th percentile of the toe tip's height at that
 /// speed over the Bandai walking clips (the floor at each clip's 5th-percentile toe height;
 /// `lab/src/bin/probe_toe_clearance.rs`).
-pub const TOE_TIP: [(f32, f32); 6] = [(0.45, 0.0), (0.75, 0.010), (1.05, 0.016), (1.5, 0.024), (2.4, 0.024), (3.6, 0.030)];
+pub const TOE_TIP: [(f32, f32); 6] =
+    [(0.45, 0.0), (0.75, 0.010), (1.05, 0.016), (1.5, 0.024), (2.4, 0.024), (3.6, 0.030)];
 
 /// The same for the toe joint, over its height with the foot planted (`JOINT=1` in the same
 /// probe): real feet swing with the toes pointing down less than WalkNet's, so a toe tip at
 /// its clearance can leave the joint low.
-pub const TOE_JOINT: [(f32, f32); 7] = [(0.3, 0.0), (0.45, 0.005), (0.75, 0.015), (1.05, 0.024), (1.5, 0.034), (2.4, 0.022), (3.6, 0.024)];
+pub const TOE_JOINT: [(f32, f32); 7] = [
+    (0.3, 0.0),
+    (0.45, 0.005),
+    (0.75, 0.015),
+    (1.05, 0.024),
+    (1.5, 0.034),
+    (2.4, 0.022),
+    (3.6, 0.024),
+];
 
 /// The least height of a point moving at `speed` (m/s) by `curve` (flat past its ends).
 pub fn clearance(curve: &[(f32, f32)], speed: f32) -> f32 {
@@ -38,7 +47,11 @@ pub fn speed_of(track: &[Vec3], fps: f32) -> Vec<f32> {
     (0..n)
         .map(|i| {
             let (a, b) = (i.saturating_sub(1), (i + 1).min(n - 1));
-            if b == a { 0.0 } else { track[b].with_y(0.0).distance(track[a].with_y(0.0)) * fps / (b - a) as f32 }
+            if b == a {
+                0.0
+            } else {
+                track[b].with_y(0.0).distance(track[a].with_y(0.0)) * fps / (b - a) as f32
+            }
         })
         .collect()
 }
@@ -61,7 +74,8 @@ pub fn lift(points: &[Point], fps: f32, stays: &[bool], raised: &[f32]) -> Vec<f
     for p in points {
         let speed = speed_of(p.track, fps);
         for i in (0..n).filter(|&i| !stays[i]) {
-            need[i] = need[i].max(p.floor + clearance(p.clearance, speed[i]) - (p.track[i].y + raised[i]));
+            need[i] = need[i]
+                .max(p.floor + clearance(p.clearance, speed[i]) - (p.track[i].y + raised[i]));
         }
     }
     let kernel = super::smooth::gaussian(1.0, 1);
@@ -101,9 +115,16 @@ mod tests {
     #[test]
     fn a_point_over_its_clearance_or_planted_is_not_lifted_and_one_under_it_is_lifted_to_it() {
         // Moving 3 m/s (10 cm a frame), 1 cm over the floor, except frames 3–5 at 10 cm.
-        let track: Vec<Vec3> = (0..10).map(|i| Vec3::new(0.0, if (3..6).contains(&i) { 0.1 } else { 0.01 }, 0.1 * i as f32)).collect();
+        let track: Vec<Vec3> = (0..10)
+            .map(|i| Vec3::new(0.0, if (3..6).contains(&i) { 0.1 } else { 0.01 }, 0.1 * i as f32))
+            .collect();
         let planted: Vec<bool> = (0..10).map(|i| i == 9).collect();
-        let up = lift(&[Point { track: &track, floor: 0.0, clearance: &TOE_TIP }], 30.0, &planted, &[0.0; 10]);
+        let up = lift(
+            &[Point { track: &track, floor: 0.0, clearance: &TOE_TIP }],
+            30.0,
+            &planted,
+            &[0.0; 10],
+        );
         let want = clearance(&TOE_TIP, 3.0) - 0.01;
         for i in [0, 1, 7, 8] {
             assert!(up[i] >= want - 1e-6, "frame {i}: lifted {} of {want}", up[i]);

@@ -3,9 +3,9 @@
 //! standing pose), infilling the frames between, in the target's canonical frame (the target at
 //! the origin facing +Z).
 
-use crate::motion::canonical::Canonical;
-use crate::motion::features::{decode_frame, encode_frame, FEATURES};
 use crate::motion::Motion;
+use crate::motion::canonical::Canonical;
+use crate::motion::features::{FEATURES, decode_frame, encode_frame};
 use crate::nets::transnet::{TransNet, TransNetConfig};
 use candle_core::{DType, Device, Result, Tensor};
 use candle_nn::{VarBuilder, VarMap};
@@ -34,10 +34,13 @@ pub struct TransModel {
 impl TransModel {
     /// A training checkpoint (`choreo train transnet --out DIR`).
     pub fn load(dir: &Path) -> Result<TransModel> {
-        let state: crate::train::transnet::State = serde_json::from_str(&std::fs::read_to_string(dir.join("state.json"))?).map_err(|e| candle_core::Error::Msg(e.to_string()))?;
+        let state: crate::train::transnet::State =
+            serde_json::from_str(&std::fs::read_to_string(dir.join("state.json"))?)
+                .map_err(|e| candle_core::Error::Msg(e.to_string()))?;
         let device = Device::Cpu;
         let mut varmap = VarMap::new();
-        let net = TransNet::new(state.config, VarBuilder::from_varmap(&varmap, DType::F32, &device))?;
+        let net =
+            TransNet::new(state.config, VarBuilder::from_varmap(&varmap, DType::F32, &device))?;
         varmap.load(dir.join("model.safetensors"))?;
         let (mean, std) = crate::nets::card::checkpoint_stats(dir)?;
         Ok(TransModel { net, mean, std, device })
@@ -68,7 +71,12 @@ impl TransModel {
 
     /// The frames from the end of `m` (at least the seed's length) into the target pose: the
     /// infilled frames joined to both ends (`continuity`), then the target itself.
-    pub fn transition(&self, m: &Motion, target_root: Vec3, target: &[Quat; crate::body::JOINTS]) -> Result<Motion> {
+    pub fn transition(
+        &self,
+        m: &Motion,
+        target_root: Vec3,
+        target: &[Quat; crate::body::JOINTS],
+    ) -> Result<Motion> {
         let mut out = self.infill(m, target_root, target)?;
         super::continuity::join(m, &mut out, (target_root, target));
         out.push(target_root, *target);
@@ -76,15 +84,28 @@ impl TransModel {
     }
 
     /// The network's infilled frames alone, as it puts them out.
-    pub fn infill(&self, m: &Motion, target_root: Vec3, target: &[Quat; crate::body::JOINTS]) -> Result<Motion> {
+    pub fn infill(
+        &self,
+        m: &Motion,
+        target_root: Vec3,
+        target: &[Quat; crate::body::JOINTS],
+    ) -> Result<Motion> {
         let c = self.net.config;
         if m.len() < c.seed {
-            return Err(candle_core::Error::Msg(format!("a transition needs {} frames before it, got {}", c.seed, m.len())));
+            return Err(candle_core::Error::Msg(format!(
+                "a transition needs {} frames before it, got {}",
+                c.seed,
+                m.len()
+            )));
         }
         let goal = Motion { fps: m.fps, root: vec![target_root], rotations: vec![*target] };
         let canon = Canonical::of_frame(&goal, 0);
         let start = m.len() - c.seed;
-        let before = canon.apply(&Motion { fps: m.fps, root: m.root[start..].to_vec(), rotations: m.rotations[start..].to_vec() });
+        let before = canon.apply(&Motion {
+            fps: m.fps,
+            root: m.root[start..].to_vec(),
+            rotations: m.rotations[start..].to_vec(),
+        });
         let anchor = canon.apply(&goal);
         let mut data = vec![0f32; c.frames * FEATURES];
         let mut put = |i: usize, f: [f32; FEATURES]| {
@@ -96,7 +117,8 @@ impl TransModel {
             put(i, encode_frame(before.root[i], &before.rotations[i]));
         }
         put(c.frames - 1, encode_frame(anchor.root[0], &anchor.rotations[0]));
-        let mask: Vec<f32> = (0..c.frames).map(|i| if c.infilled().contains(&i) { 1.0 } else { 0.0 }).collect();
+        let mask: Vec<f32> =
+            (0..c.frames).map(|i| if c.infilled().contains(&i) { 1.0 } else { 0.0 }).collect();
         let x = Tensor::from_vec(data, (1, c.frames, FEATURES), &self.device)?;
         let mask = Tensor::from_vec(mask, (1, c.frames, 1), &self.device)?;
         let y = self.net.forward(&x, &mask)?.get(0)?.to_vec2::<f32>()?;

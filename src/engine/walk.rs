@@ -9,9 +9,9 @@
 //! frames ahead). Each call's small independent error then averages out instead of showing up
 //! as frame-to-frame jitter and sliding feet.
 
-use crate::motion::canonical::Canonical;
-use crate::motion::features::{decode_frame, encode_frame, FEATURES};
 use crate::motion::Motion;
+use crate::motion::canonical::Canonical;
+use crate::motion::features::{FEATURES, decode_frame, encode_frame};
 use crate::nav::Goal;
 use crate::nets::walknet::{WalkNet, WalkNetConfig};
 use candle_core::{DType, Device, Result, Tensor};
@@ -60,7 +60,17 @@ pub struct WalkParams {
 
 impl Default for WalkParams {
     fn default() -> Self {
-        WalkParams { switch_radius: 0.5, max_frames_per_goal: 300, blend: 0.0, stride: 1, lookahead: 1.5, steer_lookahead: 0.75, pace_floor: 0.8, max_sideways: 1.0, arrival: 1.0 }
+        WalkParams {
+            switch_radius: 0.5,
+            max_frames_per_goal: 300,
+            blend: 0.0,
+            stride: 1,
+            lookahead: 1.5,
+            steer_lookahead: 0.75,
+            pace_floor: 0.8,
+            max_sideways: 1.0,
+            arrival: 1.0,
+        }
     }
 }
 
@@ -95,10 +105,13 @@ pub struct WalkModel {
 impl WalkModel {
     /// From a training checkpoint folder (`model.safetensors`, `stats.safetensors`, `state.json`).
     pub fn load(dir: &Path) -> Result<WalkModel> {
-        let state: crate::train::walknet::State = serde_json::from_str(&std::fs::read_to_string(dir.join("state.json"))?).map_err(|e| candle_core::Error::Msg(e.to_string()))?;
+        let state: crate::train::walknet::State =
+            serde_json::from_str(&std::fs::read_to_string(dir.join("state.json"))?)
+                .map_err(|e| candle_core::Error::Msg(e.to_string()))?;
         let device = Device::Cpu;
         let mut varmap = VarMap::new();
-        let net = WalkNet::new(state.config, VarBuilder::from_varmap(&varmap, DType::F32, &device))?;
+        let net =
+            WalkNet::new(state.config, VarBuilder::from_varmap(&varmap, DType::F32, &device))?;
         varmap.load(dir.join("model.safetensors"))?;
         let (mean, std) = crate::nets::card::checkpoint_stats(dir)?;
         Ok(WalkModel { net, mean, std, device })
@@ -129,7 +142,11 @@ impl WalkModel {
     }
 
     /// The next frame after the last K frames of `m`, walking toward `goal`.
-    pub fn next_frame(&self, m: &Motion, goal: &Goal) -> Result<(glam::Vec3, [glam::Quat; crate::body::JOINTS])> {
+    pub fn next_frame(
+        &self,
+        m: &Motion,
+        goal: &Goal,
+    ) -> Result<(glam::Vec3, [glam::Quat; crate::body::JOINTS])> {
         let f = self.forecast(m, goal, 1)?;
         Ok(decode_frame(&f[0]))
     }
@@ -141,7 +158,11 @@ impl WalkModel {
         let k = self.net.config.frames;
         let c = Canonical::of_goal(goal.position, goal.tangent);
         let start = m.len() - k;
-        let window = Motion { fps: m.fps, root: m.root[start..].to_vec(), rotations: m.rotations[start..].to_vec() };
+        let window = Motion {
+            fps: m.fps,
+            root: m.root[start..].to_vec(),
+            rotations: m.rotations[start..].to_vec(),
+        };
         let canon = c.apply(&window);
         let mut data = Vec::with_capacity(k * FEATURES);
         for i in 0..k {
@@ -165,7 +186,12 @@ impl WalkModel {
 
 /// `root`, the pelvis one frame after `previous`, moved back along the body's sideways axis
 /// (of `facing`, the root rotation) to within `max` metres of it that way (`max` 0: as it is).
-fn capped_sideways(previous: glam::Vec3, root: glam::Vec3, facing: glam::Quat, max: f32) -> glam::Vec3 {
+fn capped_sideways(
+    previous: glam::Vec3,
+    root: glam::Vec3,
+    facing: glam::Quat,
+    max: f32,
+) -> glam::Vec3 {
     if max <= 0.0 {
         return root;
     }
@@ -216,10 +242,18 @@ fn steer(m: &Motion, goal: Goal) -> Goal {
 
 /// Walk from a seed (at least K frames, already placed in the scene) through the goals.
 /// Returns the generated frames (without the seed) and how many goals were reached.
-pub fn follow(model: &WalkModel, seed: &Motion, goals: &[Goal], params: WalkParams) -> Result<(Motion, usize)> {
+pub fn follow(
+    model: &WalkModel,
+    seed: &Motion,
+    goals: &[Goal],
+    params: WalkParams,
+) -> Result<(Motion, usize)> {
     let k = model.net.config.frames;
     if seed.len() < k {
-        return Err(candle_core::Error::Msg(format!("the seed motion has {} frames; WalkNet needs {k}", seed.len())));
+        return Err(candle_core::Error::Msg(format!(
+            "the seed motion has {} frames; WalkNet needs {k}",
+            seed.len()
+        )));
     }
     let mut m = seed.clone();
     let start = seed.root[seed.len() - 1];
@@ -246,7 +280,11 @@ pub fn follow(model: &WalkModel, seed: &Motion, goals: &[Goal], params: WalkPara
     let stride = params.stride.clamp(1, k);
     // What the network reads: the last frames of `m`, or, after a stall, real walking; and
     // the fade from the stalled frames into what the network makes of it.
-    let mut feed = Motion { fps: m.fps, root: m.root[m.len() - k..].to_vec(), rotations: m.rotations[m.len() - k..].to_vec() };
+    let mut feed = Motion {
+        fps: m.fps,
+        root: m.root[m.len() - k..].to_vec(),
+        rotations: m.rotations[m.len() - k..].to_vec(),
+    };
     let mut since_refresh = 0usize;
     let mut refreshed = false;
     let mut carry: Option<super::continuity::Carry> = None;
@@ -257,7 +295,8 @@ pub fn follow(model: &WalkModel, seed: &Motion, goals: &[Goal], params: WalkPara
             let pace = here.with_y(0.0).distance(m.root[n - 31].with_y(0.0)) * m.fps / 30.0;
             let to_end = here.with_y(0.0).distance(goals[goals.len() - 1].position.with_y(0.0));
             if pace < params.pace_floor && to_end > REFRESH_CLEAR_OF_END {
-                let heading = (m.rotations[n - 1][0] * glam::Vec3::Z).with_y(0.0).normalize_or(glam::Vec3::Z);
+                let heading =
+                    (m.rotations[n - 1][0] * glam::Vec3::Z).with_y(0.0).normalize_or(glam::Vec3::Z);
                 feed = place_seed(&seed_walk(), here, heading);
                 since_refresh = 0;
                 refreshed = true;
@@ -271,13 +310,23 @@ pub fn follow(model: &WalkModel, seed: &Motion, goals: &[Goal], params: WalkPara
             let from = if reached == 0 { start } else { goals[reached - 1].position };
             let body = m.root[m.len() - 1];
             if params.steer_lookahead > 0.0 && params.steer_lookahead < params.lookahead {
-                let [near, far] = super::pursuit::aims(body, from, goals, reached, [params.steer_lookahead, params.lookahead], FINAL_LOOKAHEAD);
+                let [near, far] = super::pursuit::aims(
+                    body,
+                    from,
+                    goals,
+                    reached,
+                    [params.steer_lookahead, params.lookahead],
+                    FINAL_LOOKAHEAD,
+                );
                 super::pursuit::steer_through(body, &near, &far)
             } else {
                 super::pursuit::aim(body, from, goals, reached, params.lookahead, FINAL_LOOKAHEAD)
             }
         } else if reached + 1 == goals.len() {
-            Goal { position: g.position + g.tangent.with_y(0.0).normalize_or_zero() * FINAL_LOOKAHEAD, tangent: g.tangent }
+            Goal {
+                position: g.position + g.tangent.with_y(0.0).normalize_or_zero() * FINAL_LOOKAHEAD,
+                tangent: g.tangent,
+            }
         } else {
             g.clone()
         };
@@ -285,7 +334,13 @@ pub fn follow(model: &WalkModel, seed: &Motion, goals: &[Goal], params: WalkPara
         // Only the forecast frames that carry weight: all K when blending, else the stride.
         let forecast = model.forecast(&feed, &aim, if params.blend > 0.0 { k } else { stride })?;
         for (h, f) in forecast.iter().enumerate() {
-            let w = if params.blend > 0.0 { (-(h as f32) / params.blend).exp() } else if h < stride { 1.0 } else { 0.0 };
+            let w = if params.blend > 0.0 {
+                (-(h as f32) / params.blend).exp()
+            } else if h < stride {
+                1.0
+            } else {
+                0.0
+            };
             for j in 0..FEATURES {
                 sums[h][j] += w * f[j];
             }
@@ -298,7 +353,12 @@ pub fn follow(model: &WalkModel, seed: &Motion, goals: &[Goal], params: WalkPara
             weights.remove(0);
             weights.push(0.0);
             let (root, rot) = decode_frame(&mean);
-            let root = capped_sideways(feed.root[feed.len() - 1], root, feed.rotations[feed.len() - 1][0].slerp(rot[0], 0.5), params.max_sideways / feed.fps);
+            let root = capped_sideways(
+                feed.root[feed.len() - 1],
+                root,
+                feed.rotations[feed.len() - 1][0].slerp(rot[0], 0.5),
+                params.max_sideways / feed.fps,
+            );
             feed.push(root, rot);
             let (mut root, mut rot) = (root, rot);
             if std::mem::take(&mut refreshed) {
@@ -322,7 +382,9 @@ pub fn follow(model: &WalkModel, seed: &Motion, goals: &[Goal], params: WalkPara
                 // noisy); where, on single frames: the walk ends on the frame nearest the goal
                 // among those near it, so that its noise lands the end closer, not further.
                 let recent = &m.root[m.len() - 5..];
-                let mean = (recent.iter().sum::<glam::Vec3>() / 5.0).with_y(0.0).distance(goals[reached].position.with_y(0.0));
+                let mean = (recent.iter().sum::<glam::Vec3>() / 5.0)
+                    .with_y(0.0)
+                    .distance(goals[reached].position.with_y(0.0));
                 if mean < FINAL_REACH && distance < nearest.0 {
                     nearest = (distance, m.len());
                 }
@@ -334,7 +396,11 @@ pub fn follow(model: &WalkModel, seed: &Motion, goals: &[Goal], params: WalkPara
                     reached += 1;
                     break 'walk;
                 }
-            } else if distance < params.switch_radius || (distance < PASSED_RADIUS && (root - goals[reached].position).with_y(0.0).dot(goals[reached].tangent) > 0.0) {
+            } else if distance < params.switch_radius
+                || (distance < PASSED_RADIUS
+                    && (root - goals[reached].position).with_y(0.0).dot(goals[reached].tangent)
+                        > 0.0)
+            {
                 // Within the radius, or already past the goal (ahead of it along its tangent,
                 // not far off the path): a body that overshoots a corner goes on to the next
                 // goal instead of circling back to this one.
@@ -348,8 +414,14 @@ pub fn follow(model: &WalkModel, seed: &Motion, goals: &[Goal], params: WalkPara
             }
         }
     }
-    let mut out = Motion { fps: m.fps, root: m.root[seed.len()..].to_vec(), rotations: m.rotations[seed.len()..].to_vec() };
-    if reached == goals.len() && let Some(last) = goals.last() {
+    let mut out = Motion {
+        fps: m.fps,
+        root: m.root[seed.len()..].to_vec(),
+        rotations: m.rotations[seed.len()..].to_vec(),
+    };
+    if reached == goals.len()
+        && let Some(last) = goals.last()
+    {
         super::arrival::arrive(&mut out, last.position, params.arrival);
     }
     Ok((out, reached))

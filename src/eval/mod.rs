@@ -4,8 +4,8 @@
 
 pub mod skate;
 
-use crate::body::mesh::BodyMesh;
 use crate::body::Skeleton;
+use crate::body::mesh::BodyMesh;
 use crate::motion::Motion;
 use crate::nav::Grid;
 use glam::{Vec2, Vec3};
@@ -52,11 +52,19 @@ fn distance_to_polyline(p: Vec2, path: &[Vec2]) -> f32 {
     if path.len() == 1 {
         return p.distance(path[0]);
     }
-    path.windows(2).map(|w| crate::scene::geometry::closest_point_on_segment_2d(p, w[0], w[1]).distance(p)).fold(f32::INFINITY, f32::min)
+    path.windows(2)
+        .map(|w| crate::scene::geometry::closest_point_on_segment_2d(p, w[0], w[1]).distance(p))
+        .fold(f32::INFINITY, f32::min)
 }
 
 /// Evaluate a motion; the path, goal and grid are optional context.
-pub fn evaluate(m: &Motion, floor: f32, path: Option<&[Vec3]>, goal: Option<Vec3>, grid: Option<&Grid>) -> Metrics {
+pub fn evaluate(
+    m: &Motion,
+    floor: f32,
+    path: Option<&[Vec3]>,
+    goal: Option<Vec3>,
+    grid: Option<&Grid>,
+) -> Metrics {
     let skel = Skeleton::get();
     let mesh = BodyMesh::get();
     let positions = m.positions(skel);
@@ -67,11 +75,15 @@ pub fn evaluate(m: &Motion, floor: f32, path: Option<&[Vec3]>, goal: Option<Vec3
         Some(path) if !m.is_empty() => {
             let poly: Vec<Vec2> = path.iter().map(|p| xz(*p)).collect();
             let d: Vec<f32> = m.root.iter().map(|r| distance_to_polyline(xz(*r), &poly)).collect();
-            (Some(d.iter().sum::<f32>() / d.len() as f32), Some(d.iter().copied().fold(0.0, f32::max)))
+            (
+                Some(d.iter().sum::<f32>() / d.len() as f32),
+                Some(d.iter().copied().fold(0.0, f32::max)),
+            )
         }
         _ => (None, None),
     };
-    let penetrating = grid.map(|g| positions.iter().filter(|p| p.iter().any(|j| g.is_inside(*j))).count());
+    let penetrating =
+        grid.map(|g| positions.iter().filter(|p| p.iter().any(|j| g.is_inside(*j))).count());
     let fps = m.fps;
     let mut jerk = 0.0f64;
     let mut n = 0usize;
@@ -96,11 +108,18 @@ pub fn evaluate(m: &Motion, floor: f32, path: Option<&[Vec3]>, goal: Option<Vec3
 
 impl Metrics {
     pub fn table(&self) -> String {
-        let opt = |v: Option<f32>, unit: &str| v.map_or("—".to_string(), |x| format!("{x:.3} {unit}"));
+        let opt =
+            |v: Option<f32>, unit: &str| v.map_or("—".to_string(), |x| format!("{x:.3} {unit}"));
         format!(
             "frames                 {}\nfoot skate (toe vertex) {:.3} cm/frame\nfoot skate (toe joint)  {:.3} cm/frame\nfinal goal error        {}\npath deviation mean     {}\npath deviation max      {}\nframes in geometry      {}\njitter (mean jerk)      {:.1} m/s³\n",
-            self.frames, self.foot_skate_vertex, self.foot_skate_joint, opt(self.final_goal_error, "m"), opt(self.path_deviation_mean, "m"), opt(self.path_deviation_max, "m"),
-            self.penetrating_frames.map_or("—".into(), |n| n.to_string()), self.jitter
+            self.frames,
+            self.foot_skate_vertex,
+            self.foot_skate_joint,
+            opt(self.final_goal_error, "m"),
+            opt(self.path_deviation_mean, "m"),
+            opt(self.path_deviation_max, "m"),
+            self.penetrating_frames.map_or("—".into(), |n| n.to_string()),
+            self.jitter
         )
     }
 }

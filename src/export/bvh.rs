@@ -4,7 +4,7 @@
 
 use super::Take;
 use crate::body::joints::{JOINT_NAMES, PARENTS};
-use crate::body::{Skeleton, JOINTS};
+use crate::body::{JOINTS, Skeleton};
 use glam::{EulerRot, Vec3};
 use std::fmt::Write;
 
@@ -19,17 +19,29 @@ pub fn write(take: &Take) -> String {
         let pad = "  ".repeat(depth);
         let o = if j == 0 { Vec3::ZERO } else { skel.offsets[j] };
         let kind = if j == 0 { "ROOT" } else { "JOINT" };
-        let _ = writeln!(s, "{pad}{kind} {}\n{pad}{{\n{pad}  OFFSET {} {} {}", JOINT_NAMES[j], o.x, o.y, o.z);
+        let _ = writeln!(
+            s,
+            "{pad}{kind} {}\n{pad}{{\n{pad}  OFFSET {} {} {}",
+            JOINT_NAMES[j], o.x, o.y, o.z
+        );
         if j == 0 {
-            let _ = writeln!(s, "{pad}  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation");
+            let _ = writeln!(
+                s,
+                "{pad}  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation"
+            );
         } else {
             let _ = writeln!(s, "{pad}  CHANNELS 3 Zrotation Xrotation Yrotation");
         }
         let kids = children(j);
         if kids.is_empty() {
             // Leaves continue in their bone's direction (the head upward).
-            let dir = if j == 15 { Vec3::Y * 0.15 } else { skel.offsets[j].normalize_or(Vec3::Y) * 0.05 };
-            let _ = writeln!(s, "{pad}  End Site\n{pad}  {{\n{pad}    OFFSET {} {} {}\n{pad}  }}", dir.x, dir.y, dir.z);
+            let dir =
+                if j == 15 { Vec3::Y * 0.15 } else { skel.offsets[j].normalize_or(Vec3::Y) * 0.05 };
+            let _ = writeln!(
+                s,
+                "{pad}  End Site\n{pad}  {{\n{pad}    OFFSET {} {} {}\n{pad}  }}",
+                dir.x, dir.y, dir.z
+            );
         }
         for c in kids {
             joint(s, skel, c, depth + 1);

@@ -4,7 +4,7 @@
 
 use super::Take;
 use crate::body::mesh::BodyMesh;
-use crate::body::{Skeleton, JOINTS};
+use crate::body::{JOINTS, Skeleton};
 use base64::Engine;
 use glam::Mat4;
 
@@ -25,7 +25,8 @@ pub fn write(take: &Take) -> String {
     for f in 0..m.len() {
         let pose = m.pose(skel, f);
         for j in 0..JOINTS {
-            let s = Mat4::from_rotation_translation(pose.rotations[j], pose.positions[j]) * inv_bind[j];
+            let s =
+                Mat4::from_rotation_translation(pose.rotations[j], pose.positions[j]) * inv_bind[j];
             let r = s.transpose();
             bones.extend(r.x_axis.to_array());
             bones.extend(r.y_axis.to_array());

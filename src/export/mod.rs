@@ -36,5 +36,7 @@ pub fn encode(take: &Take, path: &std::path::Path) -> Option<Vec<u8>> {
 
 /// Whether choreo can write this path (checked before any work is done).
 pub fn writable(path: &std::path::Path) -> bool {
-    path.extension().and_then(|e| e.to_str()).is_some_and(|e| EXTENSIONS.contains(&e.to_ascii_lowercase().as_str()))
+    path.extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| EXTENSIONS.contains(&e.to_ascii_lowercase().as_str()))
 }

@@ -12,8 +12,14 @@ pub fn write(take: &Take) -> Vec<u8> {
     let m = take.motion;
     let n = m.len();
     let rest = Skeleton::get().rest[0];
-    let poses: Vec<f64> = m.rotations.iter().flat_map(|r| r.iter().flat_map(|q| q.normalize().to_scaled_axis().to_array())).map(f64::from).collect();
-    let trans: Vec<f64> = m.root.iter().flat_map(|p| (*p - rest).to_array()).map(f64::from).collect();
+    let poses: Vec<f64> = m
+        .rotations
+        .iter()
+        .flat_map(|r| r.iter().flat_map(|q| q.normalize().to_scaled_axis().to_array()))
+        .map(f64::from)
+        .collect();
+    let trans: Vec<f64> =
+        m.root.iter().flat_map(|p| (*p - rest).to_array()).map(f64::from).collect();
     let root: Vec<f64> = m.root.iter().flat_map(|p| p.to_array()).map(f64::from).collect();
     npz::write(&[
         ("poses", Entry::Array(Array::new(vec![n, 72], poses))),

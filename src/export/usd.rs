@@ -6,7 +6,7 @@
 
 use super::Take;
 use crate::body::joints::{JOINT_NAMES, PARENTS};
-use crate::body::{Skeleton, JOINTS};
+use crate::body::{JOINTS, Skeleton};
 use glam::{Mat4, Quat, Vec3};
 use std::fmt::Write;
 
@@ -15,7 +15,11 @@ pub fn joint_paths() -> Vec<String> {
     let mut paths: Vec<String> = Vec::with_capacity(JOINTS);
     for j in 0..JOINTS {
         let p = PARENTS[j];
-        paths.push(if p < 0 { JOINT_NAMES[j].to_string() } else { format!("{}/{}", paths[p as usize], JOINT_NAMES[j]) });
+        paths.push(if p < 0 {
+            JOINT_NAMES[j].to_string()
+        } else {
+            format!("{}/{}", paths[p as usize], JOINT_NAMES[j])
+        });
     }
     paths
 }
@@ -47,7 +51,8 @@ fn tokens(names: &[String]) -> String {
 
 /// A prim name USD accepts: letters, digits and `_`, not starting with a digit.
 pub fn prim_name(s: &str) -> String {
-    let mut out: String = s.chars().map(|c| if c.is_ascii_alphanumeric() || c == '_' { c } else { '_' }).collect();
+    let mut out: String =
+        s.chars().map(|c| if c.is_ascii_alphanumeric() || c == '_' { c } else { '_' }).collect();
     if out.is_empty() || out.starts_with(|c: char| c.is_ascii_digit()) {
         out.insert(0, '_');
     }
@@ -75,14 +80,17 @@ pub fn write(take: &Take) -> String {
     let _ = writeln!(s, "            uniform token[] joints = {}", tokens(&paths));
     let bind: Vec<String> = skel.bind.iter().map(m4).collect();
     let _ = writeln!(s, "            uniform matrix4d[] bindTransforms = [{}]", bind.join(", "));
-    let rest: Vec<String> = (0..JOINTS).map(|j| m4(&Mat4::from_translation(if j == 0 { skel.rest[0] } else { skel.offsets[j] }))).collect();
+    let rest: Vec<String> = (0..JOINTS)
+        .map(|j| m4(&Mat4::from_translation(if j == 0 { skel.rest[0] } else { skel.offsets[j] })))
+        .collect();
     let _ = writeln!(s, "            uniform matrix4d[] restTransforms = [{}]", rest.join(", "));
     s.push_str("            rel skel:animationSource = </Root/Character/Skeleton/Animation>\n\n");
     s.push_str("            def SkelAnimation \"Animation\"\n            {\n");
     let _ = writeln!(s, "                uniform token[] joints = {}", tokens(&paths));
     s.push_str("                float3[] translations.timeSamples = {\n");
     for i in 0..n {
-        let t: Vec<String> = (0..JOINTS).map(|j| v3(if j == 0 { m.root[i] } else { skel.offsets[j] })).collect();
+        let t: Vec<String> =
+            (0..JOINTS).map(|j| v3(if j == 0 { m.root[i] } else { skel.offsets[j] })).collect();
         let _ = writeln!(s, "                    {i}: [{}],", t.join(", "));
     }
     s.push_str("                }\n                quatf[] rotations.timeSamples = {\n");
@@ -103,15 +111,32 @@ pub fn write(take: &Take) -> String {
         let pts: Vec<String> = mesh.positions.iter().map(|p| v3(*p)).collect();
         let _ = writeln!(s, "            point3f[] points = [{}]", pts.join(", "));
         let nor: Vec<String> = mesh.normals.iter().map(|p| v3(*p)).collect();
-        let _ = writeln!(s, "            normal3f[] normals = [{}] (\n                interpolation = \"vertex\"\n            )", nor.join(", "));
-        let (lo, hi) = mesh.positions.iter().fold((Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)), |(a, b), p| (a.min(*p), b.max(*p)));
+        let _ = writeln!(
+            s,
+            "            normal3f[] normals = [{}] (\n                interpolation = \"vertex\"\n            )",
+            nor.join(", ")
+        );
+        let (lo, hi) = mesh
+            .positions
+            .iter()
+            .fold((Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)), |(a, b), p| {
+                (a.min(*p), b.max(*p))
+            });
         let _ = writeln!(s, "            float3[] extent = [{}, {}]", v3(lo), v3(hi));
         s.push_str("            uniform token subdivisionScheme = \"none\"\n");
         s.push_str("            matrix4d primvars:skel:geomBindTransform = ( (1, 0, 0, 0), (0, 1, 0, 0), (0, 0, 1, 0), (0, 0, 0, 1) )\n");
         let ji: Vec<String> = mesh.joints.iter().flatten().map(|j| j.to_string()).collect();
-        let _ = writeln!(s, "            int[] primvars:skel:jointIndices = [{}] (\n                elementSize = 4\n                interpolation = \"vertex\"\n            )", ji.join(", "));
+        let _ = writeln!(
+            s,
+            "            int[] primvars:skel:jointIndices = [{}] (\n                elementSize = 4\n                interpolation = \"vertex\"\n            )",
+            ji.join(", ")
+        );
         let jw: Vec<String> = mesh.weights.iter().flatten().map(|w| f(*w)).collect();
-        let _ = writeln!(s, "            float[] primvars:skel:jointWeights = [{}] (\n                elementSize = 4\n                interpolation = \"vertex\"\n            )", jw.join(", "));
+        let _ = writeln!(
+            s,
+            "            float[] primvars:skel:jointWeights = [{}] (\n                elementSize = 4\n                interpolation = \"vertex\"\n            )",
+            jw.join(", ")
+        );
         s.push_str("            rel skel:skeleton = </Root/Character/Skeleton>\n");
         s.push_str("            color3f[] primvars:displayColor = [(0.72, 0.6, 0.52)]\n");
         s.push_str("        }\n");
@@ -132,7 +157,12 @@ pub fn write(take: &Take) -> String {
             let _ = writeln!(s, "            int[] faceVertexIndices = [{}]", idx.join(", "));
             let pts: Vec<String> = o.triangles.iter().flat_map(|t| t.0).map(v3).collect();
             let _ = writeln!(s, "            point3f[] points = [{}]", pts.join(", "));
-            let _ = writeln!(s, "            float3[] extent = [{}, {}]", v3(o.aabb.min), v3(o.aabb.max));
+            let _ = writeln!(
+                s,
+                "            float3[] extent = [{}, {}]",
+                v3(o.aabb.min),
+                v3(o.aabb.max)
+            );
             s.push_str("            uniform token subdivisionScheme = \"none\"\n");
             let _ = writeln!(s, "            custom string choreo:category = \"{}\"", o.category);
             s.push_str("        }\n");

@@ -14,15 +14,15 @@
 pub mod model;
 mod solver;
 
+pub use crate::anchors::Verdict;
 use crate::body::joints::JOINT_NAMES;
 use crate::body::limits::Violation;
-use crate::body::{Skeleton, JOINTS};
+use crate::body::{JOINTS, Skeleton};
 use crate::nets::adam::Adam;
-use crate::nets::fk::{mat3_mul, Fk};
+use crate::nets::fk::{Fk, mat3_mul};
 use crate::nets::rotation::about_axis;
-use candle_core::{DType, Result, Tensor, Var, D};
+use candle_core::{D, DType, Result, Tensor, Var};
 use glam::{Mat3, Quat, Vec3};
-pub use crate::anchors::Verdict;
 pub use model::Prior;
 pub use solver::AnchorSolver;
 
@@ -55,7 +55,14 @@ pub struct Options {
 
 impl Default for Options {
     fn default() -> Self {
-        Options { candidates: 8, iterations: 200, threshold: 0.05, latent_weight: W_LATENT, latent_floor: 0.1, learning_rate: 0.05 }
+        Options {
+            candidates: 8,
+            iterations: 200,
+            threshold: 0.05,
+            latent_weight: W_LATENT,
+            latent_floor: 0.1,
+            learning_rate: 0.05,
+        }
     }
 }
 
@@ -97,10 +104,23 @@ pub fn sole_points() -> &'static [(usize, Vec3)] {
         let mut out = Vec::new();
         for (ankle, foot) in [(7usize, 10usize), (8, 11)] {
             let sole: Vec<usize> = (0..mesh.positions.len())
-                .filter(|&i| [ankle, foot].contains(&(mesh.joints[i][0] as usize)) && mesh.weights[i][0] > 0.5 && mesh.positions[i].y < 0.02)
+                .filter(|&i| {
+                    [ankle, foot].contains(&(mesh.joints[i][0] as usize))
+                        && mesh.weights[i][0] > 0.5
+                        && mesh.positions[i].y < 0.02
+                })
                 .collect();
-            let pick = |key: &dyn Fn(Vec3) -> f32| sole.iter().copied().max_by(|&a, &b| key(mesh.positions[a]).total_cmp(&key(mesh.positions[b])));
-            for key in [&(|p: Vec3| -p.z) as &dyn Fn(Vec3) -> f32, &|p: Vec3| p.z, &|p: Vec3| p.x, &|p: Vec3| -p.x] {
+            let pick = |key: &dyn Fn(Vec3) -> f32| {
+                sole.iter()
+                    .copied()
+                    .max_by(|&a, &b| key(mesh.positions[a]).total_cmp(&key(mesh.positions[b])))
+            };
+            for key in [
+                &(|p: Vec3| -p.z) as &dyn Fn(Vec3) -> f32,
+                &|p: Vec3| p.z,
+                &|p: Vec3| p.x,
+                &|p: Vec3| -p.x,
+            ] {
                 if let Some(i) = pick(key) {
                     let j = mesh.joints[i][0] as usize;
                     out.push((j, mesh.positions[i] - rest[j]));
@@ -147,7 +167,8 @@ pub fn solve(prior: &Prior, problem: &Problem, opts: &Options) -> Result<Solutio
     let n = opts.candidates.max(1);
     let latent = prior.net.config.latent;
     let floor = problem.floor;
-    let targets: Vec<(usize, Vec3)> = problem.keypoints.iter().map(|&(j, p)| (j, p + Vec3::Y * standing_height(j))).collect();
+    let targets: Vec<(usize, Vec3)> =
+        problem.keypoints.iter().map(|&(j, p)| (j, p + Vec3::Y * standing_height(j))).collect();
 
     // Starting points.
     let mut rng = 0x5EED_1234_u64;
@@ -158,14 +179,24 @@ pub fn solve(prior: &Prior, problem: &Problem, opts: &Options) -> Result<Solutio
         }
     }
     if let (Some(seed), true) = (&problem.seed, n > 1) {
-        let enc = Tensor::from_slice(&crate::motion::pose::encode_pose(seed), (1, crate::motion::pose::POSE_FEATURES), dev)?;
+        let enc = Tensor::from_slice(
+            &crate::motion::pose::encode_pose(seed),
+            (1, crate::motion::pose::POSE_FEATURES),
+            dev,
+        )?;
         let mu: Vec<f32> = prior.net.encode(&enc)?.0.flatten_all()?.to_vec1()?;
         z0[latent..2 * latent].copy_from_slice(&mu);
     }
     let pelvis_target = targets.iter().find(|(j, _)| *j == 0).map(|t| t.1);
-    let centre = if targets.is_empty() { Vec3::ZERO } else { targets.iter().map(|t| t.1).sum::<Vec3>() / targets.len() as f32 };
-    let feet: Vec<Vec3> = targets.iter().filter(|(j, _)| FOOT_JOINTS.contains(j)).map(|t| t.1).collect();
-    let base = if !feet.is_empty() { feet.iter().sum::<Vec3>() / feet.len() as f32 } else { centre };
+    let centre = if targets.is_empty() {
+        Vec3::ZERO
+    } else {
+        targets.iter().map(|t| t.1).sum::<Vec3>() / targets.len() as f32
+    };
+    let feet: Vec<Vec3> =
+        targets.iter().filter(|(j, _)| FOOT_JOINTS.contains(j)).map(|t| t.1).collect();
+    let base =
+        if !feet.is_empty() { feet.iter().sum::<Vec3>() / feet.len() as f32 } else { centre };
     let mut root0 = Vec::with_capacity(n * 3);
     let mut angles0 = Vec::with_capacity(n * 3);
     for c in 0..n {
@@ -182,39 +213,72 @@ pub fn solve(prior: &Prior, problem: &Problem, opts: &Options) -> Result<Solutio
     let fk = Fk::new(Skeleton::get(), dev)?;
     let soles = sole_points();
     let sole_joints: Vec<usize> = soles.iter().map(|s| s.0).collect();
-    let sole_joint_idx = Tensor::from_vec(sole_joints.iter().map(|&j| j as u32).collect::<Vec<_>>(), soles.len(), dev)?;
+    let sole_joint_idx = Tensor::from_vec(
+        sole_joints.iter().map(|&j| j as u32).collect::<Vec<_>>(),
+        soles.len(),
+        dev,
+    )?;
     // `[1, s, 1, 3]`: the offsets as rows, to meet row 1 (height) of each joint's rotation.
-    let sole_offsets = Tensor::from_vec(soles.iter().flat_map(|s| s.1.to_array()).collect::<Vec<_>>(), (1, soles.len(), 1, 3), dev)?;
+    let sole_offsets = Tensor::from_vec(
+        soles.iter().flat_map(|s| s.1.to_array()).collect::<Vec<_>>(),
+        (1, soles.len(), 1, 3),
+        dev,
+    )?;
 
     let idx: Vec<u32> = targets.iter().map(|t| t.0 as u32).collect();
     let idx = Tensor::from_vec(idx.clone(), idx.len(), dev)?;
     let goal: Vec<f32> = targets.iter().flat_map(|t| t.1.to_array()).collect();
     let goal = Tensor::from_vec(goal, (1, targets.len(), 3), dev)?;
     // Lowest allowed height of every joint: foot joints their standing height, others 2 cm.
-    let lowest: Vec<f32> = (0..JOINTS).map(|j| floor + if FOOT_JOINTS.contains(&j) { standing_height(j) - FLOOR_SLACK } else { 0.02 }).collect();
+    let lowest: Vec<f32> = (0..JOINTS)
+        .map(|j| {
+            floor + if FOOT_JOINTS.contains(&j) { standing_height(j) - FLOOR_SLACK } else { 0.02 }
+        })
+        .collect();
     let lowest = Tensor::from_vec(lowest, (1, JOINTS), dev)?;
     let seat_min = problem.seat.map(|s| s + PELVIS_OVER_SEAT_MIN);
 
     // Positions `[n, 24, 3]`, sole heights `[n, soles]`, root rotation, local rotations.
-    let forward = |z: &Tensor, root: &Tensor, angles: &Tensor| -> Result<(Tensor, Tensor, Tensor, Tensor)> {
-        let axis = |k: usize, a: usize| about_axis(&angles.narrow(1, k, 1)?.squeeze(1)?, a);
-        let r = mat3_mul(&mat3_mul(&axis(0, 1)?, &axis(1, 0)?)?, &axis(2, 2)?)?;
-        let local = prior.net.decode(z)?;
-        let posed = fk.forward(&r, root, &local)?;
-        // Only the soles' heights: row 1 of each joint's rotation times the offset, plus the
-        // joint's height.
-        let up = posed.rotations_of(&sole_joints, dev)?.narrow(2, 1, 1)?.broadcast_mul(&sole_offsets)?.sum(D::Minus1)?.squeeze(2)?;
-        let sole = (posed.positions.index_select(&sole_joint_idx, 1)?.narrow(2, 1, 1)?.squeeze(2)? + up)?;
-        Ok((posed.positions, sole, r, local))
-    };
+    let forward =
+        |z: &Tensor, root: &Tensor, angles: &Tensor| -> Result<(Tensor, Tensor, Tensor, Tensor)> {
+            let axis = |k: usize, a: usize| about_axis(&angles.narrow(1, k, 1)?.squeeze(1)?, a);
+            let r = mat3_mul(&mat3_mul(&axis(0, 1)?, &axis(1, 0)?)?, &axis(2, 2)?)?;
+            let local = prior.net.decode(z)?;
+            let posed = fk.forward(&r, root, &local)?;
+            // Only the soles' heights: row 1 of each joint's rotation times the offset, plus the
+            // joint's height.
+            let up = posed
+                .rotations_of(&sole_joints, dev)?
+                .narrow(2, 1, 1)?
+                .broadcast_mul(&sole_offsets)?
+                .sum(D::Minus1)?
+                .squeeze(2)?;
+            let sole =
+                (posed.positions.index_select(&sole_joint_idx, 1)?.narrow(2, 1, 1)?.squeeze(2)?
+                    + up)?;
+            Ok((posed.positions, sole, r, local))
+        };
     // Per-candidate loss `[n]`.
-    let losses = |z: &Tensor, root: &Tensor, angles: &Tensor, latent_weight: f64| -> Result<(Tensor, Tensor)> {
+    let losses = |z: &Tensor,
+                  root: &Tensor,
+                  angles: &Tensor,
+                  latent_weight: f64|
+     -> Result<(Tensor, Tensor)> {
         let (pos, sole, _, _) = forward(z, root, angles)?;
-        let key = if targets.is_empty() { Tensor::zeros(n, DType::F32, dev)? } else { pos.index_select(&idx, 1)?.broadcast_sub(&goal)?.sqr()?.sum(D::Minus1)?.sum(D::Minus1)? };
+        let key = if targets.is_empty() {
+            Tensor::zeros(n, DType::F32, dev)?
+        } else {
+            pos.index_select(&idx, 1)?
+                .broadcast_sub(&goal)?
+                .sqr()?
+                .sum(D::Minus1)?
+                .sum(D::Minus1)?
+        };
         let lat = (z.sqr()?.sum(D::Minus1)? * (latent_weight / latent as f64))?;
         let tilt = (angles.narrow(1, 1, 2)?.sqr()?.sum(D::Minus1)? * W_TILT)?;
         let heights = pos.narrow(2, 1, 1)?.squeeze(2)?;
-        let under = (lowest.broadcast_sub(&heights)?.relu()?.sqr()?.sum(D::Minus1)? + (sole.neg()? + (floor - SOLE_SLACK) as f64)?.relu()?.sqr()?.sum(D::Minus1)?)?;
+        let under = (lowest.broadcast_sub(&heights)?.relu()?.sqr()?.sum(D::Minus1)?
+            + (sole.neg()? + (floor - SOLE_SLACK) as f64)?.relu()?.sqr()?.sum(D::Minus1)?)?;
         let mut total = ((&key + lat)? + tilt)?;
         total = (total + (under * W_FLOOR)?)?;
         if let Some(s) = seat_min {
@@ -224,24 +288,41 @@ pub fn solve(prior: &Prior, problem: &Problem, opts: &Options) -> Result<Solutio
         Ok((total, key))
     };
 
-    let mut adam = Adam::new(vec![("z".into(), z.clone()), ("root".into(), root.clone()), ("angles".into(), angles.clone())], 0.05)?;
+    let mut adam = Adam::new(
+        vec![
+            ("z".into(), z.clone()),
+            ("root".into(), root.clone()),
+            ("angles".into(), angles.clone()),
+        ],
+        0.05,
+    )?;
     let iters = opts.iterations.max(1);
     for i in 0..iters {
         // Cosine decay to 4%: big moves first, then settling onto the keypoints.
         let t = i as f64 / iters as f64;
-        adam.lr = opts.learning_rate * (0.04 + 0.96 * 0.5 * (1.0 + (std::f64::consts::PI * t).cos()));
+        adam.lr =
+            opts.learning_rate * (0.04 + 0.96 * 0.5 * (1.0 + (std::f64::consts::PI * t).cos()));
         // The pull toward the prior's origin relaxes to a tenth: natural poses first, then
         // the last centimetres to the keypoints.
         let w = opts.latent_weight * (opts.latent_floor + (1.0 - opts.latent_floor) * (1.0 - t));
         let (total, _) = losses(z.as_tensor(), root.as_tensor(), angles.as_tensor(), w)?;
         adam.backward_step(&total.sum_all()?)?;
     }
-    let (total, _) = losses(z.as_tensor(), root.as_tensor(), angles.as_tensor(), opts.latent_weight * opts.latent_floor)?;
+    let (total, _) = losses(
+        z.as_tensor(),
+        root.as_tensor(),
+        angles.as_tensor(),
+        opts.latent_weight * opts.latent_floor,
+    )?;
     let total: Vec<f32> = total.to_vec1()?;
     let best = (0..n).min_by(|&a, &b| total[a].total_cmp(&total[b])).unwrap_or(0);
 
     // The chosen candidate, back in glam.
-    let (_, _, r, local) = forward(&z.as_tensor().narrow(0, best, 1)?, &root.as_tensor().narrow(0, best, 1)?, &angles.as_tensor().narrow(0, best, 1)?)?;
+    let (_, _, r, local) = forward(
+        &z.as_tensor().narrow(0, best, 1)?,
+        &root.as_tensor().narrow(0, best, 1)?,
+        &angles.as_tensor().narrow(0, best, 1)?,
+    )?;
     let m: Vec<f32> = r.flatten_all()?.to_vec1()?;
     let local: Vec<f32> = local.flatten_all()?.to_vec1()?;
     let quat_of = |m: &[f32]| {
@@ -254,18 +335,33 @@ pub fn solve(prior: &Prior, problem: &Problem, opts: &Options) -> Result<Solutio
     for j in 1..=21 {
         rotations[j] = quat_of(&local[(j - 1) * 9..j * 9]);
     }
-    let root_pos = Vec3::from_slice(&root.as_tensor().narrow(0, best, 1)?.flatten_all()?.to_vec1::<f32>()?);
+    let root_pos =
+        Vec3::from_slice(&root.as_tensor().narrow(0, best, 1)?.flatten_all()?.to_vec1::<f32>()?);
     Ok(judge(prior, problem, opts, root_pos, rotations))
 }
 
 /// Errors, floor, joint ranges and the verdict of a pose against its problem.
-pub fn judge(prior: &Prior, problem: &Problem, opts: &Options, root: Vec3, rotations: [Quat; JOINTS]) -> Solution {
+pub fn judge(
+    prior: &Prior,
+    problem: &Problem,
+    opts: &Options,
+    root: Vec3,
+    rotations: [Quat; JOINTS],
+) -> Solution {
     let world = Skeleton::get().fk(root, &rotations);
     let pos = world.positions;
-    let errors: Vec<(usize, f32)> = problem.keypoints.iter().map(|&(j, p)| (j, pos[j].distance(p + Vec3::Y * standing_height(j)))).collect();
+    let errors: Vec<(usize, f32)> = problem
+        .keypoints
+        .iter()
+        .map(|&(j, p)| (j, pos[j].distance(p + Vec3::Y * standing_height(j))))
+        .collect();
     let mut below = (0.0f32, 0usize);
     for j in 0..JOINTS {
-        let depth = if FOOT_JOINTS.contains(&j) { problem.floor + standing_height(j) - FLOOR_SLACK - pos[j].y } else { problem.floor - pos[j].y };
+        let depth = if FOOT_JOINTS.contains(&j) {
+            problem.floor + standing_height(j) - FLOOR_SLACK - pos[j].y
+        } else {
+            problem.floor - pos[j].y
+        };
         if depth > below.0 {
             below = (depth, j);
         }
@@ -279,7 +375,9 @@ pub fn judge(prior: &Prior, problem: &Problem, opts: &Options, root: Vec3, rotat
     let violations = prior.ranges.violations(&rotations);
     let worst = errors.iter().copied().max_by(|a, b| a.1.total_cmp(&b.1));
     let verdict = match (worst, violations.first()) {
-        (Some((j, e)), _) if e > opts.threshold => Verdict::Missed { joint: JOINT_NAMES[j], error: e },
+        (Some((j, e)), _) if e > opts.threshold => {
+            Verdict::Missed { joint: JOINT_NAMES[j], error: e }
+        }
         _ if below.0 > 0.02 => Verdict::BelowFloor { joint: JOINT_NAMES[below.1], depth: below.0 },
         (_, Some(v)) => Verdict::Unnatural(v.clone()),
         _ => Verdict::Met,
@@ -292,6 +390,8 @@ pub fn judge(prior: &Prior, problem: &Problem, opts: &Options, root: Vec3, rotat
 pub fn seat_of(keypoints: &[(usize, Vec3)], floor: f32) -> Option<f32> {
     let b = crate::body::dimensions::MAKEHUMAN;
     let pelvis = keypoints.iter().find(|k| k.0 == 0)?.1;
-    let feet_down = keypoints.iter().filter(|k| FOOT_JOINTS.contains(&k.0)).all(|k| k.1.y - floor < 0.05);
-    (pelvis.y - floor < b.pelvis_height - 0.25 && feet_down).then_some(pelvis.y - b.pelvis_over_seat)
+    let feet_down =
+        keypoints.iter().filter(|k| FOOT_JOINTS.contains(&k.0)).all(|k| k.1.y - floor < 0.05);
+    (pelvis.y - floor < b.pelvis_height - 0.25 && feet_down)
+        .then_some(pelvis.y - b.pelvis_over_seat)
 }

@@ -30,18 +30,26 @@ pub struct Prior {
 impl Prior {
     /// The weights in the binary, loaded once.
     pub fn shipped() -> Result<&'static Prior> {
-        static P: std::sync::OnceLock<std::result::Result<Prior, String>> = std::sync::OnceLock::new();
-        P.get_or_init(|| PriorCard::shipped().and_then(|c| Prior::from_bytes(c.config, SHIPPED_WEIGHTS)).map_err(|e| e.to_string()))
-            .as_ref()
-            .map_err(|e| candle_core::Error::Msg(format!("the shipped pose prior: {e}")))
+        static P: std::sync::OnceLock<std::result::Result<Prior, String>> =
+            std::sync::OnceLock::new();
+        P.get_or_init(|| {
+            PriorCard::shipped()
+                .and_then(|c| Prior::from_bytes(c.config, SHIPPED_WEIGHTS))
+                .map_err(|e| e.to_string())
+        })
+        .as_ref()
+        .map_err(|e| candle_core::Error::Msg(format!("the shipped pose prior: {e}")))
     }
 
     /// The shipped format: the network's tensors plus `ranges` (see [`JointRanges::to_vec`]).
     pub fn from_bytes(config: PriorConfig, bytes: &[u8]) -> Result<Prior> {
         let device = Device::Cpu;
         let mut tensors = candle_core::safetensors::load_buffer(bytes, &device)?;
-        let ranges = tensors.remove("ranges").ok_or_else(|| candle_core::Error::Msg("no `ranges` in the weights".into()))?;
-        let ranges = JointRanges::from_slice(&ranges.to_vec1::<f32>()?).ok_or_else(|| candle_core::Error::Msg("`ranges` has the wrong size".into()))?;
+        let ranges = tensors
+            .remove("ranges")
+            .ok_or_else(|| candle_core::Error::Msg("no `ranges` in the weights".into()))?;
+        let ranges = JointRanges::from_slice(&ranges.to_vec1::<f32>()?)
+            .ok_or_else(|| candle_core::Error::Msg("`ranges` has the wrong size".into()))?;
         let net = PosePrior::new(config, VarBuilder::from_tensors(tensors, DType::F32, &device))?;
         Ok(Prior { net, ranges, device })
     }
@@ -53,10 +61,13 @@ impl Prior {
         struct Trained {
             config: PriorConfig,
         }
-        let state: Trained = serde_json::from_str(&std::fs::read_to_string(dir.join("state.json"))?).map_err(|e| candle_core::Error::Msg(e.to_string()))?;
+        let state: Trained =
+            serde_json::from_str(&std::fs::read_to_string(dir.join("state.json"))?)
+                .map_err(|e| candle_core::Error::Msg(e.to_string()))?;
         let device = Device::Cpu;
         let mut varmap = VarMap::new();
-        let net = PosePrior::new(state.config, VarBuilder::from_varmap(&varmap, DType::F32, &device))?;
+        let net =
+            PosePrior::new(state.config, VarBuilder::from_varmap(&varmap, DType::F32, &device))?;
         varmap.load(dir.join("model.safetensors"))?;
         Ok(Prior { net, ranges, device })
     }

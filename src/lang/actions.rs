@@ -25,7 +25,8 @@ pub struct Match<'a> {
     pub bindings: Vec<(&'a Spanned<String>, &'a str, Binding<'a>)>,
 }
 
-pub const PARAM_TYPES: [&str; 7] = ["object", "length", "duration", "angle", "number", "hand", "word"];
+pub const PARAM_TYPES: [&str; 7] =
+    ["object", "length", "duration", "angle", "number", "hand", "word"];
 
 /// The action's name: its leading literal words (`sit on`, `stand up`, `grab`).
 pub fn action_name(def: &ActionDef) -> String {
@@ -49,7 +50,9 @@ pub fn signature(def: &ActionDef) -> String {
                 Some(d) => format!("<{}: {} = {}>", name.value, ty.value, default_text(d)),
                 None => format!("<{}: {}>", name.value, ty.value),
             },
-            PatternItem::Group(items) => format!("[{}]", items.iter().map(item).collect::<Vec<_>>().join(" ")),
+            PatternItem::Group(items) => {
+                format!("[{}]", items.iter().map(item).collect::<Vec<_>>().join(" "))
+            }
         }
     }
     def.pattern.iter().map(item).collect::<Vec<_>>().join(" ")
@@ -64,13 +67,18 @@ fn default_text(d: &CallArg) -> String {
     }
 }
 
-fn alternatives(items: &[PatternItem]) -> Vec<(Vec<Flat<'_>>, Vec<(&Spanned<String>, &str, Option<&CallArg>)>)> {
-    // Each alternative: the flat items, plus the parameters of groups left out (with defaults).
-    let mut out: Vec<(Vec<Flat>, Vec<(&Spanned<String>, &str, Option<&CallArg>)>)> = vec![(Vec::new(), Vec::new())];
+/// One way to read a pattern: its flat items, plus the parameters of the groups left out (name,
+/// type, default).
+type Alternative<'a> = (Vec<Flat<'a>>, Vec<(&'a Spanned<String>, &'a str, Option<&'a CallArg>)>);
+
+fn alternatives(items: &[PatternItem]) -> Vec<Alternative<'_>> {
+    let mut out: Vec<Alternative> = vec![(Vec::new(), Vec::new())];
     for it in items {
         match it {
             PatternItem::Word(w) => out.iter_mut().for_each(|a| a.0.push(Flat::Word(&w.value))),
-            PatternItem::Param { name, ty, .. } => out.iter_mut().for_each(|a| a.0.push(Flat::Param { name, ty: &ty.value })),
+            PatternItem::Param { name, ty, .. } => {
+                out.iter_mut().for_each(|a| a.0.push(Flat::Param { name, ty: &ty.value }))
+            }
             PatternItem::Group(g) => {
                 let inner = alternatives(g);
                 let mut next = Vec::new();
@@ -98,7 +106,9 @@ fn params_of(items: &[PatternItem]) -> Vec<(&Spanned<String>, &str, Option<&Call
     let mut v = Vec::new();
     for it in items {
         match it {
-            PatternItem::Param { name, ty, default } => v.push((name, ty.value.as_str(), default.as_ref())),
+            PatternItem::Param { name, ty, default } => {
+                v.push((name, ty.value.as_str(), default.as_ref()))
+            }
             PatternItem::Group(g) => v.extend(params_of(g)),
             PatternItem::Word(_) => {}
         }

@@ -25,12 +25,30 @@ pub struct AnchorRequest {
 impl AnchorRequest {
     /// The request of the action `action` on step `step`, done at `here` facing `facing` over a
     /// floor at `floor`, with world keypoints by joint name.
-    pub fn new(step: usize, action: &str, keypoints: &BTreeMap<String, Vec3>, here: Vec3, facing: Vec3, floor: f32, span: Span) -> AnchorRequest {
+    pub fn new(
+        step: usize,
+        action: &str,
+        keypoints: &BTreeMap<String, Vec3>,
+        here: Vec3,
+        facing: Vec3,
+        floor: f32,
+        span: Span,
+    ) -> AnchorRequest {
         let turn = Quat::from_rotation_y(facing.x.atan2(facing.z));
         let origin = Vec3::new(here.x, floor, here.z);
         let key = keypoints
             .iter()
-            .filter_map(|(j, p)| joint_index(j).map(|i| (i, (turn.inverse() * (*p - origin) * 1000.0).round().to_array().map(|c| c as i32))))
+            .filter_map(|(j, p)| {
+                joint_index(j).map(|i| {
+                    (
+                        i,
+                        (turn.inverse() * (*p - origin) * 1000.0)
+                            .round()
+                            .to_array()
+                            .map(|c| c as i32),
+                    )
+                })
+            })
             .collect();
         AnchorRequest { step, key, turn, origin, action: action.to_string(), span }
     }

@@ -8,6 +8,9 @@ pub struct File {
     pub items: Vec<Item>,
 }
 
+// An item is built once per line of a script and matched once: boxing the definition would
+// only add indirection.
+#[allow(clippy::large_enum_variant)]
 #[derive(Clone, Debug)]
 pub enum Item {
     Statement(Statement),

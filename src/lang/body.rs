@@ -40,7 +40,13 @@ pub(super) fn exec(env: &mut Env, body: &[BodyStmt], out: &mut BodyOut) -> Resul
             BodyKind::Face(e) => {
                 let d = env.point(e)?.with_y(0.0);
                 if d.length() < 1e-6 {
-                    return Err(EvalError::new(codes::BAD_VALUE, e.span, "cannot face a zero direction", "zero").into());
+                    return Err(EvalError::new(
+                        codes::BAD_VALUE,
+                        e.span,
+                        "cannot face a zero direction",
+                        "zero",
+                    )
+                    .into());
                 }
                 env.frame.forward = d.normalize();
             }
@@ -50,7 +56,11 @@ pub(super) fn exec(env: &mut Env, body: &[BodyStmt], out: &mut BodyOut) -> Resul
             }
             BodyKind::Require { condition, message, help } => {
                 if !env.bool(condition)? {
-                    return Err(Failure::Require { condition: condition.span, message: message.value.clone(), help: help.as_ref().map(|h| h.value.clone()) });
+                    return Err(Failure::Require {
+                        condition: condition.span,
+                        message: message.value.clone(),
+                        help: help.as_ref().map(|h| h.value.clone()),
+                    });
                 }
             }
             BodyKind::If { condition, then, otherwise } => {

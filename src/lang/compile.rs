@@ -2,17 +2,17 @@
 //! body is, which way it faces, what it walked to); every problem becomes a diagnostic at the
 //! statement's span and compilation continues, so one run reports all of them.
 
-use super::actions::{self};
 use super::AnchorRequest;
+use super::actions::{self};
 use super::ast::*;
-use super::diagnostic::{codes, did_you_mean, Diagnostic};
+use super::diagnostic::{Diagnostic, codes, did_you_mean};
 use super::eval::SeatCache;
 use super::names::Aliases;
 use super::parse::parse;
 use super::run::Run;
 use super::source::{Source, SourceId, Sources, Span};
 use super::stdlib;
-use crate::body::joints::{joint_index, JOINT_NAMES};
+use crate::body::joints::{JOINT_NAMES, joint_index};
 use crate::nav::{Grid, NavConfig};
 use crate::plan::Plan;
 use crate::scene::{self, Scene, UpAxis};
@@ -22,19 +22,13 @@ use std::path::{Path, PathBuf};
 pub const REACH: f32 = 0.6;
 /// Default hold when neither the call nor the action says.
 pub const DEFAULT_HOLD: f32 = 2.0;
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Default)]
 pub struct Options {
     /// `--scene`: overrides the script's `scene`.
     pub scene: Option<PathBuf>,
     /// `--up`: overrides the script and the sidecar.
     pub up: Option<UpAxis>,
     pub nav: NavConfig,
-}
-
-impl Default for Options {
-    fn default() -> Self {
-        Options { scene: None, up: None, nav: NavConfig::default() }
-    }
 }
 
 pub struct Output {
@@ -56,10 +50,15 @@ impl Output {
 /// Compile a script file.
 pub fn compile_path(path: &Path, opts: &Options) -> Output {
     match std::fs::read_to_string(path) {
-        Ok(text) => compile_source(&path.display().to_string(), text, Some(path.to_path_buf()), opts),
+        Ok(text) => {
+            compile_source(&path.display().to_string(), text, Some(path.to_path_buf()), opts)
+        }
         Err(e) => Output {
             sources: Sources::default(),
-            diagnostics: vec![Diagnostic::error(codes::FILE, format!("cannot read `{}`: {e}", path.display()))],
+            diagnostics: vec![Diagnostic::error(
+                codes::FILE,
+                format!("cannot read `{}`: {e}", path.display()),
+            )],
             plan: None,
             scene: None,
             anchor_requests: Vec::new(),
@@ -69,8 +68,15 @@ pub fn compile_path(path: &Path, opts: &Options) -> Output {
 
 /// Compile script text; `path` (if any) anchors relative `scene` and `use` paths.
 pub fn compile_source(name: &str, text: String, path: Option<PathBuf>, opts: &Options) -> Output {
-    let mut c = Compiler { sources: Sources::default(), diags: Vec::new(), actions: Vec::new(), aliases: Aliases::default(), anchor_requests: Vec::new() };
-    let main = c.sources.add(Source { name: name.to_string(), path: path.clone(), text: text.clone() });
+    let mut c = Compiler {
+        sources: Sources::default(),
+        diags: Vec::new(),
+        actions: Vec::new(),
+        aliases: Aliases::default(),
+        anchor_requests: Vec::new(),
+    };
+    let main =
+        c.sources.add(Source { name: name.to_string(), path: path.clone(), text: text.clone() });
     for (n, t) in stdlib::FILES {
         let id = c.sources.add(Source { name: n.to_string(), path: None, text: t.to_string() });
         c.load_definitions(id, t, &mut Vec::new());
@@ -96,7 +102,11 @@ pub fn compile_source(name: &str, text: String, path: Option<PathBuf>, opts: &Op
                 StatementKind::Seed { value } => seed = value.value,
                 StatementKind::Scene { path: p, up } => {
                     if let Some((_, _, first)) = &scene_stmt {
-                        c.diags.push(Diagnostic::error(codes::SCENE, "a script names one scene").at(s.span, "second `scene`").also(*first, "first here"));
+                        c.diags.push(
+                            Diagnostic::error(codes::SCENE, "a script names one scene")
+                                .at(s.span, "second `scene`")
+                                .also(*first, "first here"),
+                        );
                     } else {
                         scene_stmt = Some((p.clone(), up.clone(), s.span));
                     }
@@ -112,7 +122,11 @@ pub fn compile_source(name: &str, text: String, path: Option<PathBuf>, opts: &Op
     // The scene: command line, then script, then the embedded house.
     let script_up = match scene_stmt.as_ref().and_then(|s| s.1.as_ref()) {
         Some(Spanned { value: Axis::X, span }) => {
-            c.diags.push(Diagnostic::error(codes::SCENE, "scenes are Y-up or Z-up").at(*span, "not supported").help("write `up y` or `up z`"));
+            c.diags.push(
+                Diagnostic::error(codes::SCENE, "scenes are Y-up or Z-up")
+                    .at(*span, "not supported")
+                    .help("write `up y` or `up z`"),
+            );
             None
         }
         Some(Spanned { value: Axis::Y, .. }) => Some(UpAxis::Y),
@@ -121,12 +135,16 @@ pub fn compile_source(name: &str, text: String, path: Option<PathBuf>, opts: &Op
     };
     let up = opts.up.or(script_up);
     let loaded = match (&opts.scene, &scene_stmt) {
-        (Some(p), _) => scene::load::load_path(p, up).map_err(|e| Diagnostic::error(codes::SCENE, e.to_string())),
+        (Some(p), _) => scene::load::load_path(p, up)
+            .map_err(|e| Diagnostic::error(codes::SCENE, e.to_string())),
         (None, Some((p, _, span))) => {
-            let base = path.as_ref().and_then(|p| p.parent()).map(Path::to_path_buf).unwrap_or_default();
-            scene::load::load_path(&base.join(&p.value), up).map_err(|e| Diagnostic::error(codes::SCENE, e.to_string()).at(*span, "this scene"))
+            let base =
+                path.as_ref().and_then(|p| p.parent()).map(Path::to_path_buf).unwrap_or_default();
+            scene::load::load_path(&base.join(&p.value), up)
+                .map_err(|e| Diagnostic::error(codes::SCENE, e.to_string()).at(*span, "this scene"))
         }
-        (None, None) => scene::embedded::small_house(up).map_err(|e| Diagnostic::error(codes::SCENE, e.to_string())),
+        (None, None) => scene::embedded::small_house(up)
+            .map_err(|e| Diagnostic::error(codes::SCENE, e.to_string())),
     };
     let scene = match loaded {
         Ok(s) => s,
@@ -165,7 +183,13 @@ pub(super) struct Compiler {
 impl Compiler {
     fn finish(self, plan: Option<Plan>, scene: Option<Scene>) -> Output {
         let errors = self.diags.iter().any(|d| d.is_error());
-        Output { sources: self.sources, diagnostics: self.diags, plan: if errors { None } else { plan }, scene, anchor_requests: self.anchor_requests }
+        Output {
+            sources: self.sources,
+            diagnostics: self.diags,
+            plan: if errors { None } else { plan },
+            scene,
+            anchor_requests: self.anchor_requests,
+        }
     }
 
     /// A library file (stdlib or `use`d): only definitions and further `use`s.
@@ -194,22 +218,42 @@ impl Compiler {
     }
 
     fn use_file(&mut self, from: SourceId, p: &Spanned<String>, visiting: &mut Vec<PathBuf>) {
-        let base = self.sources.get(from).path.as_ref().and_then(|f| f.parent()).map(Path::to_path_buf).unwrap_or_default();
+        let base = self
+            .sources
+            .get(from)
+            .path
+            .as_ref()
+            .and_then(|f| f.parent())
+            .map(Path::to_path_buf)
+            .unwrap_or_default();
         let full = base.join(&p.value);
         let text = match std::fs::read_to_string(&full) {
             Ok(t) => t,
             Err(e) => {
-                self.diags.push(Diagnostic::error(codes::FILE, format!("cannot read `{}`: {e}", full.display())).at(p.span, "used here"));
+                self.diags.push(
+                    Diagnostic::error(
+                        codes::FILE,
+                        format!("cannot read `{}`: {e}", full.display()),
+                    )
+                    .at(p.span, "used here"),
+                );
                 return;
             }
         };
         let canon = full.canonicalize().unwrap_or(full.clone());
         if visiting.contains(&canon) {
-            self.diags.push(Diagnostic::error(codes::FILE, format!("`{}` uses itself", p.value)).at(p.span, "a cycle of `use`"));
+            self.diags.push(
+                Diagnostic::error(codes::FILE, format!("`{}` uses itself", p.value))
+                    .at(p.span, "a cycle of `use`"),
+            );
             return;
         }
         visiting.push(canon);
-        let id = self.sources.add(Source { name: full.display().to_string(), path: Some(full), text: text.clone() });
+        let id = self.sources.add(Source {
+            name: full.display().to_string(),
+            path: Some(full),
+            text: text.clone(),
+        });
         self.load_definitions(id, &text, visiting);
         visiting.pop();
     }
@@ -218,7 +262,10 @@ impl Compiler {
     fn register_action(&mut self, a: ActionDef) {
         let mut ok = true;
         if !matches!(a.pattern.first(), Some(PatternItem::Word(_))) {
-            self.diags.push(Diagnostic::error(codes::BAD_ACTION, "an action pattern starts with a word").at(a.head_span, "here"));
+            self.diags.push(
+                Diagnostic::error(codes::BAD_ACTION, "an action pattern starts with a word")
+                    .at(a.head_span, "here"),
+            );
             ok = false;
         }
         fn params(items: &[PatternItem], out: &mut Vec<(Spanned<String>, Spanned<String>)>) {
@@ -235,9 +282,12 @@ impl Compiler {
         for (_, ty) in &ps {
             if !actions::PARAM_TYPES.contains(&ty.value.as_str()) {
                 self.diags.push(
-                    Diagnostic::error(codes::BAD_ACTION, format!("unknown parameter type `{}`", ty.value))
-                        .at(ty.span, "not a type")
-                        .help(format!("types: {}", actions::PARAM_TYPES.join(", "))),
+                    Diagnostic::error(
+                        codes::BAD_ACTION,
+                        format!("unknown parameter type `{}`", ty.value),
+                    )
+                    .at(ty.span, "not a type")
+                    .help(format!("types: {}", actions::PARAM_TYPES.join(", "))),
                 );
                 ok = false;
             }
@@ -273,5 +323,7 @@ pub fn unknown_joint(j: &Spanned<String>) -> Diagnostic {
         Some(s) => format!("did you mean `{s}`? joints: {}", JOINT_NAMES.join(", ")),
         None => format!("joints are the SMPL-24 names: {}", JOINT_NAMES.join(", ")),
     };
-    Diagnostic::error(codes::UNKNOWN_JOINT, format!("unknown joint `{}`", j.value)).at(j.span, "not a joint").help(help)
+    Diagnostic::error(codes::UNKNOWN_JOINT, format!("unknown joint `{}`", j.value))
+        .at(j.span, "not a joint")
+        .help(help)
 }

@@ -116,10 +116,13 @@ impl Diagnostic {
                 .with_config(config)
                 .with_code(self.code)
                 .with_message(&self.message)
-                .with_label(ALabel::new((name(primary.span), range)).with_message(&primary.message));
+                .with_label(
+                    ALabel::new((name(primary.span), range)).with_message(&primary.message),
+                );
             for label in &self.secondary {
                 report = report.with_label(
-                    ALabel::new((name(label.span), clamp(sources, label.span))).with_message(&label.message),
+                    ALabel::new((name(label.span), clamp(sources, label.span)))
+                        .with_message(&label.message),
                 );
             }
             if let Some(help) = &self.help {
@@ -128,7 +131,8 @@ impl Diagnostic {
             for note in &self.notes {
                 report = report.with_note(note);
             }
-            let cache = ariadne::sources(sources.iter().map(|(_, s)| (s.name.clone(), s.text.clone())));
+            let cache =
+                ariadne::sources(sources.iter().map(|(_, s)| (s.name.clone(), s.text.clone())));
             if report.finish().write(cache, &mut out).is_err() {
                 out.clear();
             }
@@ -181,7 +185,10 @@ fn clamp(sources: &Sources, span: Span) -> std::ops::Range<usize> {
 }
 
 /// "did you mean" over a list of candidates, by edit distance.
-pub fn did_you_mean<'a>(word: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<String> {
+pub fn did_you_mean<'a>(
+    word: &str,
+    candidates: impl IntoIterator<Item = &'a str>,
+) -> Option<String> {
     let word_l = word.to_lowercase();
     candidates
         .into_iter()

@@ -5,9 +5,9 @@ use super::ast::{BinOp, Expr, ExprKind, UnOp};
 use super::diagnostic::{codes, did_you_mean};
 use super::names::{Aliases, Resolution};
 use super::source::Span;
-use super::value::{quantity_value, Dim, Value};
+use super::value::{Dim, Value, quantity_value};
 use crate::body::dimensions::Dimensions;
-use crate::scene::{surfaces, Scene};
+use crate::scene::{Scene, surfaces};
 use glam::Vec3;
 use std::collections::HashMap;
 
@@ -22,7 +22,12 @@ pub struct EvalError {
 }
 
 impl EvalError {
-    pub fn new(code: &'static str, span: Span, message: impl Into<String>, label: impl Into<String>) -> Self {
+    pub fn new(
+        code: &'static str,
+        span: Span,
+        message: impl Into<String>,
+        label: impl Into<String>,
+    ) -> Self {
         EvalError { code, message: message.into(), label: label.into(), span, help: None }
     }
 
@@ -52,7 +57,11 @@ pub struct SeatCache(std::cell::RefCell<HashMap<(usize, i32, i32), Option<surfac
 impl SeatCache {
     pub fn get(&self, scene: &Scene, object: usize, from: Vec3) -> Option<surfaces::Seat> {
         let key = (object, (from.x * 100.0).round() as i32, (from.z * 100.0).round() as i32);
-        self.0.borrow_mut().entry(key).or_insert_with(|| surfaces::seat(scene, object, from)).clone()
+        self.0
+            .borrow_mut()
+            .entry(key)
+            .or_insert_with(|| surfaces::seat(scene, object, from))
+            .clone()
     }
 }
 
@@ -91,7 +100,11 @@ pub fn resolve_object(ctx: &Ctx, word: &str, span: Span, near: Vec3) -> EResult<
             }
             Ok(*list
                 .iter()
-                .min_by(|a, b| ctx.scene.distance_to_object(**a, near).total_cmp(&ctx.scene.distance_to_object(**b, near)))
+                .min_by(|a, b| {
+                    ctx.scene
+                        .distance_to_object(**a, near)
+                        .total_cmp(&ctx.scene.distance_to_object(**b, near))
+                })
                 .expect("a category resolution has instances"))
         }
         Resolution::Ambiguous(list) => Err(ambiguous_error(ctx.scene, word, span, &list)),
@@ -100,10 +113,20 @@ pub fn resolve_object(ctx: &Ctx, word: &str, span: Span, near: Vec3) -> EResult<
 }
 
 pub fn ambiguous_error(scene: &Scene, word: &str, span: Span, list: &[usize]) -> EvalError {
-    let names: Vec<&str> = list.iter().take(8).map(|&i| scene.objects[i].instance.as_str()).collect();
+    let names: Vec<&str> =
+        list.iter().take(8).map(|&i| scene.objects[i].instance.as_str()).collect();
     let more = if list.len() > 8 { format!(" and {} more", list.len() - 8) } else { String::new() };
-    EvalError::new(codes::AMBIGUOUS_NAME, span, format!("`{word}` names {} objects", list.len()), "ambiguous")
-        .help(format!("write the full instance name: {}{more}; or a category (`{}`) to take the nearest", names.join(", "), scene.objects[list[0]].category))
+    EvalError::new(
+        codes::AMBIGUOUS_NAME,
+        span,
+        format!("`{word}` names {} objects", list.len()),
+        "ambiguous",
+    )
+    .help(format!(
+        "write the full instance name: {}{more}; or a category (`{}`) to take the nearest",
+        names.join(", "),
+        scene.objects[list[0]].category
+    ))
 }
 
 pub fn unknown_object_error(scene: &Scene, aliases: &Aliases, word: &str, span: Span) -> EvalError {
@@ -117,7 +140,13 @@ pub fn unknown_object_error(scene: &Scene, aliases: &Aliases, word: &str, span: 
         None => String::new(),
     };
     help.push_str(&format!("this scene has: {}", cats.join(", ")));
-    EvalError::new(codes::UNKNOWN_OBJECT, span, format!("no object `{word}` in the scene"), "not found in the scene").help(help)
+    EvalError::new(
+        codes::UNKNOWN_OBJECT,
+        span,
+        format!("no object `{word}` in the scene"),
+        "not found in the scene",
+    )
+    .help(help)
 }
 
 fn type_error(span: Span, expected: &str, got: &Value) -> EvalError {
@@ -125,7 +154,12 @@ fn type_error(span: Span, expected: &str, got: &Value) -> EvalError {
         Value::Num(..) => codes::BAD_UNIT,
         _ => codes::TYPE_MISMATCH,
     };
-    EvalError::new(code, span, format!("expected {expected}, found {}", got.kind()), format!("this is {}", got.kind()))
+    EvalError::new(
+        code,
+        span,
+        format!("expected {expected}, found {}", got.kind()),
+        format!("this is {}", got.kind()),
+    )
 }
 
 impl<'a, 'c> Env<'a, 'c> {
@@ -158,7 +192,9 @@ impl<'a, 'c> Env<'a, 'c> {
             }
             ExprKind::Binary(op, a, b) => self.binary(*op, a, b, e.span),
             ExprKind::Call(name, args) => self.call(&name.value, name.span, args, e.span),
-            ExprKind::Member(obj, name, args) => self.member(obj, &name.value, name.span, args.as_deref(), e.span),
+            ExprKind::Member(obj, name, args) => {
+                self.member(obj, &name.value, name.span, args.as_deref(), e.span)
+            }
         }
     }
 
@@ -190,7 +226,12 @@ impl<'a, 'c> Env<'a, 'c> {
             match self.eval(p)? {
                 Value::Num(n, Dim::Scalar | Dim::Length) if n.is_finite() => xs.push(n as f32),
                 Value::Num(n, _) if !n.is_finite() => {
-                    return Err(EvalError::new(codes::BAD_VALUE, p.span, "a coordinate is not a finite number", "here"));
+                    return Err(EvalError::new(
+                        codes::BAD_VALUE,
+                        p.span,
+                        "a coordinate is not a finite number",
+                        "here",
+                    ));
                 }
                 v => return Err(type_error(p.span, "a length (m) for a coordinate", &v)),
             }
@@ -198,7 +239,14 @@ impl<'a, 'c> Env<'a, 'c> {
         Ok(Value::Vec(match xs.len() {
             2 => self.ctx.scene.floor_point(xs[0], xs[1]),
             3 => self.frame.local(Vec3::new(xs[0], xs[1], xs[2])),
-            _ => return Err(EvalError::new(codes::TYPE_MISMATCH, span, "a point has 2 or 3 coordinates", "here")),
+            _ => {
+                return Err(EvalError::new(
+                    codes::TYPE_MISMATCH,
+                    span,
+                    "a point has 2 or 3 coordinates",
+                    "here",
+                ));
+            }
         }))
     }
 
@@ -216,22 +264,35 @@ impl<'a, 'c> Env<'a, 'c> {
         use BinOp::*;
         use Value::*;
         let mismatch = |what: &str| {
-            EvalError::new(codes::BAD_UNIT, span, format!("cannot {what} {} and {}", x.kind(), y.kind()), "here")
-                .help("lengths need a unit (`0.3m`); a plain number only scales")
+            EvalError::new(
+                codes::BAD_UNIT,
+                span,
+                format!("cannot {what} {} and {}", x.kind(), y.kind()),
+                "here",
+            )
+            .help("lengths need a unit (`0.3m`); a plain number only scales")
         };
         Ok(match (op, &x, &y) {
             (Add, Num(p, d), Num(q, e)) if d == e => Num(p + q, *d),
             (Sub, Num(p, d), Num(q, e)) if d == e => Num(p - q, *d),
             (Add, Vec(p), Vec(q)) => Vec(*p + *q),
             (Sub, Vec(p), Vec(q)) => Vec(*p - *q),
-            (Mul, Num(p, d), Num(q, e)) => Num(p * q, mul_dim(*d, *e).ok_or_else(|| mismatch("multiply"))?),
+            (Mul, Num(p, d), Num(q, e)) => {
+                Num(p * q, mul_dim(*d, *e).ok_or_else(|| mismatch("multiply"))?)
+            }
             (Div, Num(p, d), Num(q, e)) => {
                 if *q == 0.0 {
-                    return Err(EvalError::new(codes::BAD_VALUE, b.span, "division by zero", "this is zero"));
+                    return Err(EvalError::new(
+                        codes::BAD_VALUE,
+                        b.span,
+                        "division by zero",
+                        "this is zero",
+                    ));
                 }
                 Num(p / q, div_dim(*d, *e).ok_or_else(|| mismatch("divide"))?)
             }
-            (Mul, Vec(v), Num(n, Dim::Scalar | Dim::Length)) | (Mul, Num(n, Dim::Scalar | Dim::Length), Vec(v)) => Vec(*v * *n as f32),
+            (Mul, Vec(v), Num(n, Dim::Scalar | Dim::Length))
+            | (Mul, Num(n, Dim::Scalar | Dim::Length), Vec(v)) => Vec(*v * *n as f32),
             (Div, Vec(v), Num(n, Dim::Scalar)) if *n != 0.0 => Vec(*v / *n as f32),
             (Lt | Le | Gt | Ge, Num(p, d), Num(q, e)) if d == e => Bool(match op {
                 Lt => p < q,
@@ -248,8 +309,13 @@ impl<'a, 'c> Env<'a, 'c> {
             (Eq, Obj(p), Obj(q)) => Bool(p == q),
             (Ne, Obj(p), Obj(q)) => Bool(p != q),
             (Add | Sub, Obj(_), _) | (Add | Sub, _, Obj(_)) => {
-                return Err(EvalError::new(codes::TYPE_MISMATCH, span, "an object is not a point", "here")
-                    .help("use one of its points: `.center`, `.top`, `.front`, `.seat`"));
+                return Err(EvalError::new(
+                    codes::TYPE_MISMATCH,
+                    span,
+                    "an object is not a point",
+                    "here",
+                )
+                .help("use one of its points: `.center`, `.top`, `.front`, `.seat`"));
             }
             (Add, ..) => return Err(mismatch("add")),
             (Sub, ..) => return Err(mismatch("subtract")),
@@ -269,8 +335,13 @@ impl<'a, 'c> Env<'a, 'c> {
     pub fn point(&self, e: &Expr) -> EResult<Vec3> {
         match self.eval(e)? {
             Value::Vec(v) => Ok(v),
-            Value::Obj(_) => Err(EvalError::new(codes::TYPE_MISMATCH, e.span, "expected a point, found an object", "an object")
-                .help("use one of its points: `.center`, `.top`, `.front`, `.seat`")),
+            Value::Obj(_) => Err(EvalError::new(
+                codes::TYPE_MISMATCH,
+                e.span,
+                "expected a point, found an object",
+                "an object",
+            )
+            .help("use one of its points: `.center`, `.top`, `.front`, `.seat`")),
             v => Err(type_error(e.span, "a point", &v)),
         }
     }
@@ -285,7 +356,12 @@ impl<'a, 'c> Env<'a, 'c> {
     fn call(&self, name: &str, name_span: Span, args: &[Expr], span: Span) -> EResult<Value> {
         let arity = |n: usize| {
             if args.len() != n {
-                Err(EvalError::new(codes::TYPE_MISMATCH, span, format!("`{name}` takes {n} argument{}", if n == 1 { "" } else { "s" }), "here"))
+                Err(EvalError::new(
+                    codes::TYPE_MISMATCH,
+                    span,
+                    format!("`{name}` takes {n} argument{}", if n == 1 { "" } else { "s" }),
+                    "here",
+                ))
             } else {
                 Ok(())
             }
@@ -307,7 +383,8 @@ impl<'a, 'c> Env<'a, 'c> {
             "distance" | "horizontal_distance" => {
                 arity(2)?;
                 let (a, b) = (self.point(&args[0])?, self.point(&args[1])?);
-                let d = if name == "distance" { a.distance(b) } else { (a - b).with_y(0.0).length() };
+                let d =
+                    if name == "distance" { a.distance(b) } else { (a - b).with_y(0.0).length() };
                 Value::Num(d as f64, Dim::Length)
             }
             "toward" | "away_from" => {
@@ -315,7 +392,12 @@ impl<'a, 'c> Env<'a, 'c> {
                 let p = self.point_or_object(&args[0])?;
                 let d = (p - here).with_y(0.0);
                 if d.length() < 1e-4 {
-                    return Err(EvalError::new(codes::BAD_VALUE, args[0].span, "the point is where the body stands, so it gives no direction", "here"));
+                    return Err(EvalError::new(
+                        codes::BAD_VALUE,
+                        args[0].span,
+                        "the point is where the body stands, so it gives no direction",
+                        "here",
+                    ));
                 }
                 let d = d.normalize();
                 Value::Vec(if name == "toward" { d } else { -d })
@@ -329,15 +411,23 @@ impl<'a, 'c> Env<'a, 'c> {
             "min" | "max" => {
                 arity(2)?;
                 match (self.eval(&args[0])?, self.eval(&args[1])?) {
-                    (Value::Num(a, d), Value::Num(b, e)) if d == e => Value::Num(if name == "min" { a.min(b) } else { a.max(b) }, d),
+                    (Value::Num(a, d), Value::Num(b, e)) if d == e => {
+                        Value::Num(if name == "min" { a.min(b) } else { a.max(b) }, d)
+                    }
                     (a, _) => return Err(type_error(span, "two numbers of the same unit", &a)),
                 }
             }
             "clamp" => {
                 arity(3)?;
                 match (self.eval(&args[0])?, self.eval(&args[1])?, self.eval(&args[2])?) {
-                    (Value::Num(x, d), Value::Num(lo, e), Value::Num(hi, f)) if d == e && e == f => Value::Num(x.max(lo).min(hi), d),
-                    (a, _, _) => return Err(type_error(span, "three numbers of the same unit", &a)),
+                    (Value::Num(x, d), Value::Num(lo, e), Value::Num(hi, f))
+                        if d == e && e == f =>
+                    {
+                        Value::Num(x.max(lo).min(hi), d)
+                    }
+                    (a, _, _) => {
+                        return Err(type_error(span, "three numbers of the same unit", &a));
+                    }
                 }
             }
             "abs" => {
@@ -354,8 +444,27 @@ impl<'a, 'c> Env<'a, 'c> {
                 Value::Vec(a.lerp(b, t as f32))
             }
             _ => {
-                let known = ["on_floor", "at_height", "distance", "horizontal_distance", "toward", "away_from", "normalize", "horizontal", "min", "max", "clamp", "abs", "lerp"];
-                let mut err = EvalError::new(codes::UNKNOWN_NAME, name_span, format!("unknown function `{name}`"), "not a function");
+                let known = [
+                    "on_floor",
+                    "at_height",
+                    "distance",
+                    "horizontal_distance",
+                    "toward",
+                    "away_from",
+                    "normalize",
+                    "horizontal",
+                    "min",
+                    "max",
+                    "clamp",
+                    "abs",
+                    "lerp",
+                ];
+                let mut err = EvalError::new(
+                    codes::UNKNOWN_NAME,
+                    name_span,
+                    format!("unknown function `{name}`"),
+                    "not a function",
+                );
                 err.help = Some(match did_you_mean(name, known) {
                     Some(s) => format!("did you mean `{s}`? functions: {}", known.join(", ")),
                     None => format!("functions: {}", known.join(", ")),
@@ -368,18 +477,32 @@ impl<'a, 'c> Env<'a, 'c> {
     fn point_or_object(&self, e: &Expr) -> EResult<Vec3> {
         match self.eval(e)? {
             Value::Vec(v) => Ok(v),
-            Value::Obj(o) => Ok(surfaces::nearest_footprint_point(self.ctx.scene, o, self.frame.here)),
+            Value::Obj(o) => {
+                Ok(surfaces::nearest_footprint_point(self.ctx.scene, o, self.frame.here))
+            }
             v => Err(type_error(e.span, "a point or an object", &v)),
         }
     }
 
-    fn member(&self, obj: &Expr, name: &str, name_span: Span, args: Option<&[Expr]>, span: Span) -> EResult<Value> {
+    fn member(
+        &self,
+        obj: &Expr,
+        name: &str,
+        name_span: Span,
+        args: Option<&[Expr]>,
+        span: Span,
+    ) -> EResult<Value> {
         let base = self.eval(obj)?;
         let floor = self.floor();
         let here = self.frame.here;
         let no_args = |v: Value| -> EResult<Value> {
             match args {
-                Some(_) => Err(EvalError::new(codes::TYPE_MISMATCH, span, format!("`.{name}` takes no arguments"), "here")),
+                Some(_) => Err(EvalError::new(
+                    codes::TYPE_MISMATCH,
+                    span,
+                    format!("`.{name}` takes no arguments"),
+                    "here",
+                )),
                 None => Ok(v),
             }
         };
@@ -389,7 +512,14 @@ impl<'a, 'c> Env<'a, 'c> {
                 "y" => Value::Num(p.y as f64, Dim::Length),
                 "z" => Value::Num(p.z as f64, Dim::Length),
                 "height" => Value::Num((p.y - floor) as f64, Dim::Length),
-                _ => return Err(unknown_member(name_span, name, "a point", &["x", "y", "z", "height"])),
+                _ => {
+                    return Err(unknown_member(
+                        name_span,
+                        name,
+                        "a point",
+                        &["x", "y", "z", "height"],
+                    ));
+                }
             }),
             Value::Body => {
                 let b = self.ctx.body;
@@ -409,12 +539,26 @@ impl<'a, 'c> Env<'a, 'c> {
                 no_args(Value::Num(v as f64, Dim::Length))
             }
             Value::Obj(o) => self.object_member(o, name, name_span, args, span, floor, here),
-            v => Err(EvalError::new(codes::TYPE_MISMATCH, obj.span, format!("{} has no `.{name}`", v.kind()), "here")),
+            v => Err(EvalError::new(
+                codes::TYPE_MISMATCH,
+                obj.span,
+                format!("{} has no `.{name}`", v.kind()),
+                "here",
+            )),
         }
     }
 
     #[allow(clippy::too_many_arguments)]
-    fn object_member(&self, o: usize, name: &str, name_span: Span, args: Option<&[Expr]>, span: Span, floor: f32, here: Vec3) -> EResult<Value> {
+    fn object_member(
+        &self,
+        o: usize,
+        name: &str,
+        name_span: Span,
+        args: Option<&[Expr]>,
+        span: Span,
+        floor: f32,
+        here: Vec3,
+    ) -> EResult<Value> {
         let scene = self.ctx.scene;
         let ob = &scene.objects[o];
         let b = ob.aabb;
@@ -422,14 +566,24 @@ impl<'a, 'c> Env<'a, 'c> {
         if name == "face" || name == "face_normal" {
             let args = args.unwrap_or(&[]);
             if args.len() != 1 {
-                return Err(EvalError::new(codes::TYPE_MISMATCH, span, format!("`.{name}(height)` takes one length"), "here"));
+                return Err(EvalError::new(
+                    codes::TYPE_MISMATCH,
+                    span,
+                    format!("`.{name}(height)` takes one length"),
+                    "here",
+                ));
             }
             let h = self.number(&args[0], Dim::Length)?;
             let (p, n) = surfaces::face_at_height(scene, o, here, h as f32);
             return Ok(Value::Vec(if name == "face" { p } else { n }));
         }
         if args.is_some() {
-            return Err(EvalError::new(codes::TYPE_MISMATCH, span, format!("`.{name}` takes no arguments"), "here"));
+            return Err(EvalError::new(
+                codes::TYPE_MISMATCH,
+                span,
+                format!("`.{name}` takes no arguments"),
+                "here",
+            ));
         }
         let no_seat = || {
             EvalError::new(codes::NO_SEAT, span, format!("`{}` has no surface at sitting height", ob.instance), "nothing to sit on")
@@ -440,7 +594,12 @@ impl<'a, 'c> Env<'a, 'c> {
                 ))
         };
         let no_surface = || {
-            EvalError::new(codes::NO_SEAT, span, format!("`{}` has no horizontal top surface", ob.instance), "no surface")
+            EvalError::new(
+                codes::NO_SEAT,
+                span,
+                format!("`{}` has no horizontal top surface", ob.instance),
+                "no surface",
+            )
         };
         Ok(match name {
             "center" => Value::Vec(b.center()),
@@ -455,9 +614,15 @@ impl<'a, 'c> Env<'a, 'c> {
             "has_seat" => Value::Bool(self.ctx.seats.get(scene, o, here).is_some()),
             "seat" => Value::Vec(self.ctx.seats.get(scene, o, here).ok_or_else(no_seat)?.point),
             "seat_height" => len(self.ctx.seats.get(scene, o, here).ok_or_else(no_seat)?.height),
-            "seat_front" => Value::Vec(self.ctx.seats.get(scene, o, here).ok_or_else(no_seat)?.front),
-            "seat_facing" => Value::Vec(self.ctx.seats.get(scene, o, here).ok_or_else(no_seat)?.facing),
-            "has_backrest" => Value::Bool(self.ctx.seats.get(scene, o, here).ok_or_else(no_seat)?.has_backrest),
+            "seat_front" => {
+                Value::Vec(self.ctx.seats.get(scene, o, here).ok_or_else(no_seat)?.front)
+            }
+            "seat_facing" => {
+                Value::Vec(self.ctx.seats.get(scene, o, here).ok_or_else(no_seat)?.facing)
+            }
+            "has_backrest" => {
+                Value::Bool(self.ctx.seats.get(scene, o, here).ok_or_else(no_seat)?.has_backrest)
+            }
             "surface" => {
                 let s = surfaces::top_surface(scene, o).ok_or_else(no_surface)?;
                 Value::Vec(s.nearest_point(here, floor))
@@ -469,18 +634,43 @@ impl<'a, 'c> Env<'a, 'c> {
 }
 
 pub const OBJECT_MEMBERS: [&str; 19] = [
-    "center", "top", "bottom", "front", "height", "width", "depth", "name", "category", "has_seat", "seat",
-    "seat_height", "seat_front", "seat_facing", "has_backrest", "surface", "surface_height", "face(height)",
+    "center",
+    "top",
+    "bottom",
+    "front",
+    "height",
+    "width",
+    "depth",
+    "name",
+    "category",
+    "has_seat",
+    "seat",
+    "seat_height",
+    "seat_front",
+    "seat_facing",
+    "has_backrest",
+    "surface",
+    "surface_height",
+    "face(height)",
     "face_normal(height)",
 ];
 
 pub const BODY_MEMBERS: [&str; 10] = [
-    "height", "pelvis_height", "leg_length", "ankle_height", "hip_width", "shoulder_height", "arm_length",
-    "torso_length", "pelvis_over_seat", "max_reach_height",
+    "height",
+    "pelvis_height",
+    "leg_length",
+    "ankle_height",
+    "hip_width",
+    "shoulder_height",
+    "arm_length",
+    "torso_length",
+    "pelvis_over_seat",
+    "max_reach_height",
 ];
 
 fn unknown_member(span: Span, name: &str, what: &str, known: &[&str]) -> EvalError {
-    let mut e = EvalError::new(codes::UNKNOWN_NAME, span, format!("{what} has no `.{name}`"), "unknown");
+    let mut e =
+        EvalError::new(codes::UNKNOWN_NAME, span, format!("{what} has no `.{name}`"), "unknown");
     e.help = Some(match did_you_mean(name, known.iter().copied()) {
         Some(s) => format!("did you mean `.{s}`? {what} has: {}", known.join(", ")),
         None => format!("{what} has: {}", known.join(", ")),

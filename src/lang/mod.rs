@@ -18,5 +18,5 @@ pub mod stdlib;
 pub mod value;
 
 pub use anchor_request::AnchorRequest;
-pub use compile::{compile_path, compile_source, Options, Output};
-pub use diagnostic::{codes, Diagnostic, Severity};
+pub use compile::{Options, Output, compile_path, compile_source};
+pub use diagnostic::{Diagnostic, Severity, codes};

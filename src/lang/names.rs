@@ -41,9 +41,10 @@ impl Aliases {
         let mut todo = vec![word.to_lowercase()];
         while let Some(w) = todo.pop() {
             if out.insert(w.clone())
-                && let Some(ms) = self.map.get(&w) {
-                    todo.extend(ms.iter().cloned());
-                }
+                && let Some(ms) = self.map.get(&w)
+            {
+                todo.extend(ms.iter().cloned());
+            }
         }
         out
     }
@@ -53,7 +54,9 @@ impl Aliases {
             return Resolution::Instance(i);
         }
         let lower = word.to_lowercase();
-        let by_name: Vec<usize> = (0..scene.objects.len()).filter(|&i| scene.objects[i].instance.to_lowercase() == lower).collect();
+        let by_name: Vec<usize> = (0..scene.objects.len())
+            .filter(|&i| scene.objects[i].instance.to_lowercase() == lower)
+            .collect();
         match by_name.len() {
             1 => return Resolution::Instance(by_name[0]),
             n if n > 1 => return Resolution::Ambiguous(by_name),
@@ -70,7 +73,9 @@ impl Aliases {
             return Resolution::Category(matching);
         }
         // A prefix of instance names (`ChairA_01` for `ChairA_01_003`): fine if it fits one.
-        let prefixed: Vec<usize> = (0..scene.objects.len()).filter(|&i| scene.objects[i].instance.to_lowercase().starts_with(&lower)).collect();
+        let prefixed: Vec<usize> = (0..scene.objects.len())
+            .filter(|&i| scene.objects[i].instance.to_lowercase().starts_with(&lower))
+            .collect();
         match prefixed.len() {
             0 => Resolution::Unknown,
             1 => Resolution::Instance(prefixed[0]),

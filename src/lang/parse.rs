@@ -1,10 +1,10 @@
 //! Text → AST with the pest grammar in `grammar/choreo.pest`.
 
 use super::ast::*;
-use super::diagnostic::{codes, Diagnostic};
+use super::diagnostic::{Diagnostic, codes};
 use super::source::{SourceId, Span};
-use pest::iterators::Pair;
 use pest::Parser;
+use pest::iterators::Pair;
 
 #[derive(pest_derive::Parser)]
 #[grammar = "../grammar/choreo.pest"]
@@ -14,7 +14,8 @@ struct ChoreoParser;
 /// not continue, listing what it expected there in words a user knows.
 pub fn parse(source: SourceId, text: &str) -> Result<File, Diagnostic> {
     check_nesting(source, text)?;
-    let mut pairs = ChoreoParser::parse(Rule::file, text).map_err(|e| syntax_error(source, text, e))?;
+    let mut pairs =
+        ChoreoParser::parse(Rule::file, text).map_err(|e| syntax_error(source, text, e))?;
     let file = pairs.next().expect("grammar: file");
     let b = Builder { source };
     let mut items = Vec::new();
@@ -49,9 +50,15 @@ fn check_nesting(source: SourceId, text: &str) -> Result<(), Diagnostic> {
             '(' | '{' | '[' => {
                 depth += 1;
                 if depth > MAX_NESTING {
-                    return Err(Diagnostic::error(codes::SYNTAX, "syntax error: nested too deeply")
-                        .at(Span::new(source, i, i + 1), format!("more than {MAX_NESTING} levels of brackets"))
-                        .help("split the expression with `let` in an action, or simplify it"));
+                    return Err(Diagnostic::error(
+                        codes::SYNTAX,
+                        "syntax error: nested too deeply",
+                    )
+                    .at(
+                        Span::new(source, i, i + 1),
+                        format!("more than {MAX_NESTING} levels of brackets"),
+                    )
+                    .help("split the expression with `let` in an action, or simplify it"));
                 }
             }
             ')' | '}' | ']' => depth = depth.saturating_sub(1),
@@ -81,7 +88,8 @@ fn syntax_error(source: SourceId, text: &str, e: pest::error::Error<Rule>) -> Di
     };
     let expected: Vec<String> = match &e.variant {
         pest::error::ErrorVariant::ParsingError { positives, .. } => {
-            let mut v: Vec<String> = positives.iter().filter_map(|r| describe(*r)).map(String::from).collect();
+            let mut v: Vec<String> =
+                positives.iter().filter_map(|r| describe(*r)).map(String::from).collect();
             v.sort();
             v.dedup();
             v
@@ -103,15 +111,24 @@ fn syntax_error(source: SourceId, text: &str, e: pest::error::Error<Rule>) -> Di
 
 fn describe(rule: Rule) -> Option<&'static str> {
     Some(match rule {
-        Rule::quantity | Rule::signed_quantity | Rule::number => "a number with a unit (`1.4m`, `3s`)",
+        Rule::quantity | Rule::signed_quantity | Rule::number => {
+            "a number with a unit (`1.4m`, `3s`)"
+        }
         Rule::integer => "a whole number",
         Rule::string | Rule::string_inner => "a quoted string",
         Rule::point | Rule::paren => "a point `(x, y)`",
         Rule::name | Rule::ident | Rule::call_word | Rule::pattern_word => "a name",
         Rule::target => "an object name or a point `(x, y)`",
         Rule::axis => "`x`, `y` or `z`",
-        Rule::expr | Rule::or_expr | Rule::and_expr | Rule::cmp_expr | Rule::sum | Rule::product
-        | Rule::unary | Rule::postfix | Rule::call => "an expression",
+        Rule::expr
+        | Rule::or_expr
+        | Rule::and_expr
+        | Rule::cmp_expr
+        | Rule::sum
+        | Rule::product
+        | Rule::unary
+        | Rule::postfix
+        | Rule::call => "an expression",
         Rule::keypoint => "a keypoint `joint: expression`",
         Rule::keypoints => "a keypoint block `{ joint: expression, … }`",
         Rule::block => "a block `{ … }`",
@@ -119,14 +136,27 @@ fn describe(rule: Rule) -> Option<&'static str> {
         Rule::hold_clause => "`for <duration>`",
         Rule::via_clause => "`via`",
         Rule::up_clause => "`up`",
-        Rule::statement | Rule::call_stmt | Rule::scene_stmt | Rule::start_stmt | Rule::walk_stmt
-        | Rule::wait_stmt | Rule::seed_stmt | Rule::use_stmt | Rule::alias_stmt | Rule::pose_stmt
+        Rule::statement
+        | Rule::call_stmt
+        | Rule::scene_stmt
+        | Rule::start_stmt
+        | Rule::walk_stmt
+        | Rule::wait_stmt
+        | Rule::seed_stmt
+        | Rule::use_stmt
+        | Rule::alias_stmt
+        | Rule::pose_stmt
         | Rule::action_def => "a statement",
         Rule::add_op | Rule::mul_op | Rule::cmp_op => "an operator",
         Rule::EOI => "the end of the file",
         Rule::pattern_param => "a parameter `<name: type>`",
-        Rule::body_stmt | Rule::let_stmt | Rule::stand_stmt | Rule::face_stmt | Rule::hold_stmt
-        | Rule::require_stmt | Rule::if_stmt => "an action body statement",
+        Rule::body_stmt
+        | Rule::let_stmt
+        | Rule::stand_stmt
+        | Rule::face_stmt
+        | Rule::hold_stmt
+        | Rule::require_stmt
+        | Rule::if_stmt => "an action body statement",
         Rule::unit | Rule::bad_unit => "a unit",
         _ => return None,
     })
@@ -192,12 +222,17 @@ impl Builder {
                     .unwrap_or_default();
                 StatementKind::WalkTo { target, via }
             }
-            Rule::wait_stmt => StatementKind::Wait { duration: self.signed_quantity(inner.next().unwrap()) },
+            Rule::wait_stmt => {
+                StatementKind::Wait { duration: self.signed_quantity(inner.next().unwrap()) }
+            }
             Rule::seed_stmt => {
                 let p = inner.next().unwrap();
                 // The grammar admits any digit string; one too long for u64 wraps to its low bits
                 // rather than failing, since a seed only needs to be reproducible.
-                let value = p.as_str().bytes().fold(0u64, |a, d| a.wrapping_mul(10).wrapping_add((d - b'0') as u64));
+                let value = p
+                    .as_str()
+                    .bytes()
+                    .fold(0u64, |a, d| a.wrapping_mul(10).wrapping_add((d - b'0') as u64));
                 StatementKind::Seed { value: Spanned { value, span: self.span(&p) } }
             }
             Rule::use_stmt => StatementKind::Use { path: self.string(inner.next().unwrap()) },
@@ -208,13 +243,18 @@ impl Builder {
             }
             Rule::pose_stmt => {
                 let at = self.target(inner.next().unwrap());
-                let keypoints = inner.next().unwrap().into_inner().map(|k| self.keypoint(k)).collect();
+                let keypoints =
+                    inner.next().unwrap().into_inner().map(|k| self.keypoint(k)).collect();
                 let mut facing = None;
                 let mut hold = None;
                 for p in inner {
                     match p.as_rule() {
-                        Rule::facing_clause => facing = Some(self.target(p.into_inner().next().unwrap())),
-                        Rule::hold_clause => hold = Some(self.signed_quantity(p.into_inner().nth(1).unwrap())),
+                        Rule::facing_clause => {
+                            facing = Some(self.target(p.into_inner().next().unwrap()))
+                        }
+                        Rule::hold_clause => {
+                            hold = Some(self.signed_quantity(p.into_inner().nth(1).unwrap()))
+                        }
                         _ => {}
                     }
                 }
@@ -225,7 +265,9 @@ impl Builder {
                 let mut hold = None;
                 for p in inner {
                     match p.as_rule() {
-                        Rule::hold_clause => hold = Some(self.signed_quantity(p.into_inner().nth(1).unwrap())),
+                        Rule::hold_clause => {
+                            hold = Some(self.signed_quantity(p.into_inner().nth(1).unwrap()))
+                        }
                         _ => args.push(self.call_arg(p)),
                     }
                 }
@@ -310,7 +352,9 @@ impl Builder {
     fn pattern_item(&self, p: Pair<Rule>) -> PatternItem {
         match p.as_rule() {
             Rule::pattern_word => PatternItem::Word(self.spanned_str(&p)),
-            Rule::pattern_group => PatternItem::Group(p.into_inner().map(|i| self.pattern_item(i)).collect()),
+            Rule::pattern_group => {
+                PatternItem::Group(p.into_inner().map(|i| self.pattern_item(i)).collect())
+            }
             Rule::pattern_param => {
                 let mut inner = p.into_inner();
                 let name = self.spanned_str(&inner.next().unwrap());
@@ -402,7 +446,8 @@ impl Builder {
                         _ => BinOp::Or,
                     };
                     let span = left.span.join(right.span);
-                    left = Expr { kind: ExprKind::Binary(op, Box::new(left), Box::new(right)), span };
+                    left =
+                        Expr { kind: ExprKind::Binary(op, Box::new(left), Box::new(right)), span };
                 }
                 left
             }

@@ -7,10 +7,14 @@ impl Output {
     /// Every diagnostic rendered for a terminal (`color`: ANSI colours), then `error: N errors
     /// found` if there are errors.
     pub fn render_report(&self, color: bool) -> String {
-        let mut text: String = self.diagnostics.iter().map(|d| d.render(&self.sources, color)).collect();
+        let mut text: String =
+            self.diagnostics.iter().map(|d| d.render(&self.sources, color)).collect();
         let errors = self.diagnostics.iter().filter(|d| d.is_error()).count();
         if errors > 0 {
-            text.push_str(&format!("error: {errors} error{} found\n", if errors == 1 { "" } else { "s" }));
+            text.push_str(&format!(
+                "error: {errors} error{} found\n",
+                if errors == 1 { "" } else { "s" }
+            ));
         }
         text
     }

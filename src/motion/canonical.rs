@@ -24,13 +24,19 @@ impl Canonical {
     /// canonicalization to a clip's last frame, or to a goal's pose).
     pub fn of_frame(m: &Motion, frame: usize) -> Canonical {
         let r = m.root[frame];
-        Canonical { translation: Vec3::new(r.x, 0.0, r.z), rotation: Quat::from_rotation_y(yaw_of(m.rotations[frame][0])) }
+        Canonical {
+            translation: Vec3::new(r.x, 0.0, r.z),
+            rotation: Quat::from_rotation_y(yaw_of(m.rotations[frame][0])),
+        }
     }
 
     /// A goal on a path with its tangent (paper eq. 2: the tangent becomes +Z).
     pub fn of_goal(position: Vec3, tangent: Vec3) -> Canonical {
         let t = Vec3::new(tangent.x, 0.0, tangent.z).normalize_or(Vec3::Z);
-        Canonical { translation: Vec3::new(position.x, 0.0, position.z), rotation: Quat::from_rotation_y(t.x.atan2(t.z)) }
+        Canonical {
+            translation: Vec3::new(position.x, 0.0, position.z),
+            rotation: Quat::from_rotation_y(t.x.atan2(t.z)),
+        }
     }
 
     /// `C(X; R, t)`.

@@ -62,7 +62,9 @@ mod tests {
 
     #[test]
     fn a_frame_survives_encoding() {
-        let rot: [Quat; JOINTS] = std::array::from_fn(|j| Quat::from_euler(glam::EulerRot::ZXY, j as f32 * 0.1, 0.3 - j as f32 * 0.05, 0.7));
+        let rot: [Quat; JOINTS] = std::array::from_fn(|j| {
+            Quat::from_euler(glam::EulerRot::ZXY, j as f32 * 0.1, 0.3 - j as f32 * 0.05, 0.7)
+        });
         let f = encode_frame(Vec3::new(1.0, 0.9, -2.0), &rot);
         assert_eq!(f.len(), 219);
         let (root, back) = decode_frame(&f);

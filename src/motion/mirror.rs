@@ -7,7 +7,8 @@ use crate::body::JOINTS;
 use glam::{Quat, Vec3};
 
 /// Left/right joint pairs of the SMPL-24 skeleton.
-pub const PAIRS: [(usize, usize); 9] = [(1, 2), (4, 5), (7, 8), (10, 11), (13, 14), (16, 17), (18, 19), (20, 21), (22, 23)];
+pub const PAIRS: [(usize, usize); 9] =
+    [(1, 2), (4, 5), (7, 8), (10, 11), (13, 14), (16, 17), (18, 19), (20, 21), (22, 23)];
 
 fn counterpart(j: usize) -> usize {
     for (a, b) in PAIRS {

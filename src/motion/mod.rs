@@ -7,7 +7,7 @@ pub mod features;
 pub mod mirror;
 pub mod pose;
 
-use crate::body::{Skeleton, WorldPose, JOINTS};
+use crate::body::{JOINTS, Skeleton, WorldPose};
 use glam::{Quat, Vec3};
 
 /// choreo's internal frame rate.

@@ -37,7 +37,9 @@ mod tests {
 
     #[test]
     fn a_pose_survives_its_6d_encoding() {
-        let rot: [Quat; JOINTS] = std::array::from_fn(|j| Quat::from_euler(glam::EulerRot::ZXY, j as f32 * 0.1, 0.3 - j as f32 * 0.05, 0.7));
+        let rot: [Quat; JOINTS] = std::array::from_fn(|j| {
+            Quat::from_euler(glam::EulerRot::ZXY, j as f32 * 0.1, 0.3 - j as f32 * 0.05, 0.7)
+        });
         let back = decode_pose(&encode_pose(&rot));
         for j in 1..=POSE_JOINTS {
             assert!(back[j].dot(rot[j]).abs() > 1.0 - 1e-6, "joint {j}");

@@ -2,8 +2,8 @@
 //! the floor is an obstacle; a cell is walkable when it has floor under it and the body's
 //! radius of clearance around it (exact Euclidean distance transform).
 
-use crate::scene::surfaces::{SLAB_HIGH, SLAB_LOW};
 use crate::scene::Scene;
+use crate::scene::surfaces::{SLAB_HIGH, SLAB_LOW};
 use glam::{Vec2, Vec3};
 
 #[derive(Clone, Copy, Debug)]
@@ -28,7 +28,13 @@ pub struct NavConfig {
 
 impl Default for NavConfig {
     fn default() -> Self {
-        NavConfig { cell: 0.05, body_radius: 0.22, goal_spacing: 1.0, comfort_clearance: 0.45, standing_clearance: 0.30 }
+        NavConfig {
+            cell: 0.05,
+            body_radius: 0.22,
+            goal_spacing: 1.0,
+            comfort_clearance: 0.45,
+            standing_clearance: 0.30,
+        }
     }
 }
 
@@ -61,8 +67,12 @@ impl Grid {
     pub fn build(scene: &Scene, config: NavConfig) -> Grid {
         let margin = 0.5;
         let origin = Vec2::new(scene.bounds.min.x - margin, scene.bounds.min.z - margin);
-        let nx = (((scene.bounds.max.x - scene.bounds.min.x + 2.0 * margin) / config.cell).ceil() as i32).clamp(1, 4000);
-        let nz = (((scene.bounds.max.z - scene.bounds.min.z + 2.0 * margin) / config.cell).ceil() as i32).clamp(1, 4000);
+        let nx = (((scene.bounds.max.x - scene.bounds.min.x + 2.0 * margin) / config.cell).ceil()
+            as i32)
+            .clamp(1, 4000);
+        let nz = (((scene.bounds.max.z - scene.bounds.min.z + 2.0 * margin) / config.cell).ceil()
+            as i32)
+            .clamp(1, 4000);
         let n = (nx * nz) as usize;
         let mut g = Grid {
             config,
@@ -91,12 +101,16 @@ impl Grid {
                 }
                 let poly = t.clip_to_slab(lo, hi);
                 if poly.len() >= 3 {
-                    let (bottom, top) = poly.iter().fold((f32::INFINITY, f32::NEG_INFINITY), |(a, b), p| (a.min(p.y), b.max(p.y)));
+                    let (bottom, top) =
+                        poly.iter().fold((f32::INFINITY, f32::NEG_INFINITY), |(a, b), p| {
+                            (a.min(p.y), b.max(p.y))
+                        });
                     g.fill_polygon(&poly, |g, i| {
                         g.blocked[i] = true;
                         g.extent[i] = [g.extent[i][0].min(bottom), g.extent[i][1].max(top)];
                         // The lowest object is the one a body runs into.
-                        let lower = g.owner[i] == NO_OWNER || scene.objects[g.owner[i] as usize].aabb.min.y > o.aabb.min.y;
+                        let lower = g.owner[i] == NO_OWNER
+                            || scene.objects[g.owner[i] as usize].aabb.min.y > o.aabb.min.y;
                         if lower {
                             g.owner[i] = oi as u32;
                         }
@@ -109,16 +123,23 @@ impl Grid {
         if floor_area < 0.05 * total {
             g.floor.iter_mut().for_each(|f| *f = true);
         }
-        g.clearance = distance_transform(&g.blocked, nx as usize, nz as usize).into_iter().map(|d2| d2.sqrt() * config.cell).collect();
+        g.clearance = distance_transform(&g.blocked, nx as usize, nz as usize)
+            .into_iter()
+            .map(|d2| d2.sqrt() * config.cell)
+            .collect();
         g
     }
 
     pub fn index(&self, c: Cell) -> Option<usize> {
-        (c.0 >= 0 && c.1 >= 0 && c.0 < self.nx && c.1 < self.nz).then(|| (c.0 * self.nz + c.1) as usize)
+        (c.0 >= 0 && c.1 >= 0 && c.0 < self.nx && c.1 < self.nz)
+            .then(|| (c.0 * self.nz + c.1) as usize)
     }
 
     pub fn cell_of(&self, p: Vec3) -> Cell {
-        (((p.x - self.origin.x) / self.config.cell).floor() as i32, ((p.z - self.origin.y) / self.config.cell).floor() as i32)
+        (
+            ((p.x - self.origin.x) / self.config.cell).floor() as i32,
+            ((p.z - self.origin.y) / self.config.cell).floor() as i32,
+        )
     }
 
     pub fn center(&self, c: Cell) -> Vec3 {
@@ -138,11 +159,14 @@ impl Grid {
     /// Whether `p` is inside blocking geometry, as far as the grid can tell: over a blocked
     /// cell and within the height of what blocks it.
     pub fn is_inside(&self, p: Vec3) -> bool {
-        self.index(self.cell_of(p)).is_some_and(|i| self.blocked[i] && p.y >= self.extent[i][0] && p.y <= self.extent[i][1])
+        self.index(self.cell_of(p)).is_some_and(|i| {
+            self.blocked[i] && p.y >= self.extent[i][0] && p.y <= self.extent[i][1]
+        })
     }
 
     pub fn is_free(&self, c: Cell) -> bool {
-        self.index(c).is_some_and(|i| self.floor[i] && self.clearance[i] >= self.required_clearance())
+        self.index(c)
+            .is_some_and(|i| self.floor[i] && self.clearance[i] >= self.required_clearance())
     }
 
     /// Lower bound of the distance from `p` to blocking geometry.
@@ -152,7 +176,8 @@ impl Grid {
 
     /// Lower bound of the distance from any point of cell `c` to blocking geometry.
     pub fn clearance_of(&self, c: Cell) -> f32 {
-        self.index(c).map_or(0.0, |i| self.clearance[i] - self.config.cell * std::f32::consts::SQRT_2)
+        self.index(c)
+            .map_or(0.0, |i| self.clearance[i] - self.config.cell * std::f32::consts::SQRT_2)
     }
 
     /// The object blocking the cell nearest to `p` within `radius`, if any.
@@ -163,12 +188,13 @@ impl Grid {
         for di in -r..=r {
             for dj in -r..=r {
                 if let Some(i) = self.index((c.0 + di, c.1 + dj))
-                    && self.owner[i] != NO_OWNER {
-                        let d = di * di + dj * dj;
-                        if best.is_none_or(|b| d < b.0) {
-                            best = Some((d, self.owner[i]));
-                        }
+                    && self.owner[i] != NO_OWNER
+                {
+                    let d = di * di + dj * dj;
+                    if best.is_none_or(|b| d < b.0) {
+                        best = Some((d, self.owner[i]));
                     }
+                }
             }
         }
         best.map(|b| b.1 as usize)
@@ -177,7 +203,8 @@ impl Grid {
     /// Mark the cells a polygon (in 3-D, projected on the floor) covers: cells whose centre is
     /// inside, plus every cell its edges pass through, so that thin walls seen edge-on count.
     fn fill_polygon(&mut self, poly: &[Vec3], mut mark: impl FnMut(&mut Grid, usize)) {
-        let pts: Vec<Vec2> = poly.iter().map(|p| (Vec2::new(p.x, p.z) - self.origin) / self.config.cell).collect();
+        let pts: Vec<Vec2> =
+            poly.iter().map(|p| (Vec2::new(p.x, p.z) - self.origin) / self.config.cell).collect();
         let (mut lo, mut hi) = (Vec2::splat(f32::INFINITY), Vec2::splat(f32::NEG_INFINITY));
         for p in &pts {
             lo = lo.min(*p);
@@ -214,7 +241,9 @@ impl Grid {
 
     /// Walkable cells, for tests and listings.
     pub fn free_cells(&self) -> impl Iterator<Item = Cell> + '_ {
-        (0..self.nx).flat_map(move |i| (0..self.nz).map(move |j| (i, j))).filter(|c| self.is_free(*c))
+        (0..self.nx)
+            .flat_map(move |i| (0..self.nz).map(move |j| (i, j)))
+            .filter(|c| self.is_free(*c))
     }
 }
 

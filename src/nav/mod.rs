@@ -20,11 +20,19 @@ pub struct Walk {
 
 /// Plan a walk from `from` to `to`, through `via` points in order. A point destination is
 /// moved a few centimetres where that gives the body standing room ([`search::standing_spot`]).
-pub fn plan_walk(grid: &Grid, scene: &Scene, from: Vec3, via: &[Vec3], to: &Destination, end_facing: impl Fn(Vec3, Option<usize>) -> Option<Vec3>) -> Result<Walk, (usize, NavError)> {
+pub fn plan_walk(
+    grid: &Grid,
+    scene: &Scene,
+    from: Vec3,
+    via: &[Vec3],
+    to: &Destination,
+    end_facing: impl Fn(Vec3, Option<usize>) -> Option<Vec3>,
+) -> Result<Walk, (usize, NavError)> {
     let mut points: Vec<Vec3> = vec![from];
     let mut cur = from;
     for (k, v) in via.iter().enumerate() {
-        let cells = search::search(grid, scene, cur, &Destination::Point(*v)).map_err(|e| (k, e))?;
+        let cells =
+            search::search(grid, scene, cur, &Destination::Point(*v)).map_err(|e| (k, e))?;
         let leg = path::smooth(grid, &cells.cells, cur, *v);
         cur = *leg.last().unwrap_or(v);
         points.extend(leg);
@@ -40,7 +48,9 @@ pub fn plan_walk(grid: &Grid, scene: &Scene, from: Vec3, via: &[Vec3], to: &Dest
     let cells = search::search(grid, scene, cur, to).map_err(|e| (via.len(), e))?;
     let target = match to {
         Destination::Point(p) | Destination::Around(p, _) => *p,
-        Destination::NearObjects { .. } => cells.cells.last().map(|c| grid.center(*c)).unwrap_or(cur),
+        Destination::NearObjects { .. } => {
+            cells.cells.last().map(|c| grid.center(*c)).unwrap_or(cur)
+        }
     };
     let leg = path::smooth(grid, &cells.cells, cur, target);
     points.extend(leg);

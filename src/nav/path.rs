@@ -51,7 +51,8 @@ pub fn smooth(grid: &Grid, cells: &[Cell], from: Vec3, to: Vec3) -> Vec<Vec3> {
         raw[last] = to;
     }
     // What each point of the grid path keeps, up to the comfortable clearance.
-    let kept: Vec<f32> = raw.iter().map(|p| grid.clearance_at(*p).min(grid.config.comfort_clearance)).collect();
+    let kept: Vec<f32> =
+        raw.iter().map(|p| grid.clearance_at(*p).min(grid.config.comfort_clearance)).collect();
     let mut out = vec![raw[0]];
     let mut anchor = 0;
     let mut need = kept[0];
@@ -121,9 +122,10 @@ pub fn sample_goals(points: &[Vec3], spacing: f32, end_facing: Option<Vec3>) -> 
             let behind = point_at(points, (s - 0.5).max(0.0));
             let mut tangent = horizontal(ahead - behind);
             if k == last
-                && let Some(f) = end_facing {
-                    tangent = horizontal(f);
-                }
+                && let Some(f) = end_facing
+            {
+                tangent = horizontal(f);
+            }
             Goal { position, tangent }
         })
         .collect()
@@ -152,7 +154,8 @@ fn corners(points: &[Vec3]) -> Vec<(f32, f32)> {
         while j + 2 < points.len() && points[j].distance(points[j + 1]) < CORNER_SEGMENT {
             j += 1;
         }
-        let (before, after) = (horizontal(points[i] - points[i - 1]), horizontal(points[j + 1] - points[j]));
+        let (before, after) =
+            (horizontal(points[i] - points[i - 1]), horizontal(points[j + 1] - points[j]));
         let angle = before.angle_between(after);
         if angle > CORNER_ANGLE {
             out.push((0.5 * (arc[i] + arc[j]), angle));
@@ -181,7 +184,10 @@ mod tests {
         let goals = sample_goals(&[p(0.0, 0.0), p(0.0, 2.4), p(2.6, 2.4)], 1.0, None);
         assert_eq!(goals.len(), 6, "three on each side, the corner being one");
         assert!(goals[2].position.distance(p(0.0, 2.4)) < 1e-5, "{goals:?}");
-        assert!(goals.last().unwrap().position.distance(p(2.6, 2.4)) < 1e-5, "the last goal is the end");
+        assert!(
+            goals.last().unwrap().position.distance(p(2.6, 2.4)) < 1e-5,
+            "the last goal is the end"
+        );
         let mut prev = p(0.0, 0.0);
         for g in &goals {
             assert!(g.position.distance(prev) <= 1.0 + 1e-5, "at most the spacing apart");

@@ -30,7 +30,10 @@ pub enum Destination {
     /// point is under a table, the walk ends beside it and the transition does the rest).
     Around(Vec3, f32),
     /// Any place within `reach` of one of these objects' footprints.
-    NearObjects { objects: Vec<usize>, reach: f32 },
+    NearObjects {
+        objects: Vec<usize>,
+        reach: f32,
+    },
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -100,14 +103,22 @@ pub fn standing_spot(grid: &Grid, p: Vec3) -> Vec3 {
     best.map_or(p, |b| b.1)
 }
 
-pub fn search(grid: &Grid, scene: &Scene, from: Vec3, to: &Destination) -> Result<CellPath, NavError> {
+pub fn search(
+    grid: &Grid,
+    scene: &Scene,
+    from: Vec3,
+    to: &Destination,
+) -> Result<CellPath, NavError> {
     let start = nearest_free(grid, from, 1.0).ok_or(NavError::StartBlocked { at: from })?;
     let cell = grid.config.cell;
     let cost_per_metre = STRAIGHT as f32 / cell;
     match to {
         Destination::Point(p) | Destination::Around(p, _) => {
             let radius = if let Destination::Around(_, r) = to { *r } else { 0.5 };
-            let goal = nearest_free(grid, *p, radius).ok_or(NavError::DestinationBlocked { at: *p, blocker: grid.blocker_near(*p, 0.6) })?;
+            let goal = nearest_free(grid, *p, radius).ok_or(NavError::DestinationBlocked {
+                at: *p,
+                blocker: grid.blocker_near(*p, 0.6),
+            })?;
             let goal_c = grid.center(goal);
             let result = pathfinding::directed::astar::astar(
                 &start,
@@ -115,7 +126,9 @@ pub fn search(grid: &Grid, scene: &Scene, from: Vec3, to: &Destination) -> Resul
                 |c| (grid.center(*c).distance(goal_c) * cost_per_metre * 0.999) as u32,
                 |c| *c == goal,
             );
-            result.map(|(cells, _)| CellPath { cells, reached: None }).ok_or(NavError::NoPath { from })
+            result
+                .map(|(cells, _)| CellPath { cells, reached: None })
+                .ok_or(NavError::NoPath { from })
         }
         Destination::NearObjects { objects, reach } => {
             // Goal cells: free cells within `reach` of an object's real footprint.
@@ -127,14 +140,18 @@ pub fn search(grid: &Grid, scene: &Scene, from: Vec3, to: &Destination) -> Resul
                 for i in lo.0..=hi.0 {
                     for j in lo.1..=hi.1 {
                         let c = (i, j);
-                        if grid.is_free(c) && scene.distance_to_object(o, grid.center(c)) <= *reach {
+                        if grid.is_free(c) && scene.distance_to_object(o, grid.center(c)) <= *reach
+                        {
                             goals.entry(c).or_insert(o);
                         }
                     }
                 }
             }
             if goals.is_empty() {
-                return Err(NavError::DestinationBlocked { at: scene.objects[objects[0]].aabb.center(), blocker: None });
+                return Err(NavError::DestinationBlocked {
+                    at: scene.objects[objects[0]].aabb.center(),
+                    blocker: None,
+                });
             }
             let rects: Vec<(Vec2, Vec2)> = objects
                 .iter()
@@ -153,7 +170,12 @@ pub fn search(grid: &Grid, scene: &Scene, from: Vec3, to: &Destination) -> Resul
                     .max(0.0);
                 (d * cost_per_metre * 0.999) as u32
             };
-            let result = pathfinding::directed::astar::astar(&start, |c| neighbours(grid, *c), h, |c| goals.contains_key(c));
+            let result = pathfinding::directed::astar::astar(
+                &start,
+                |c| neighbours(grid, *c),
+                h,
+                |c| goals.contains_key(c),
+            );
             let (cells, _) = result.ok_or(NavError::NoPath { from })?;
             let reached = cells.last().and_then(|c| goals.get(c)).copied();
             Ok(CellPath { cells, reached })
@@ -162,7 +184,8 @@ pub fn search(grid: &Grid, scene: &Scene, from: Vec3, to: &Destination) -> Resul
 }
 
 fn neighbours(grid: &Grid, c: Cell) -> impl Iterator<Item = (Cell, u32)> + '_ {
-    const STEPS: [(i32, i32); 8] = [(1, 0), (-1, 0), (0, 1), (0, -1), (1, 1), (1, -1), (-1, 1), (-1, -1)];
+    const STEPS: [(i32, i32); 8] =
+        [(1, 0), (-1, 0), (0, 1), (0, -1), (1, 1), (1, -1), (-1, 1), (-1, -1)];
     STEPS.into_iter().filter_map(move |(di, dj)| {
         let n = (c.0 + di, c.1 + dj);
         if !grid.is_free(n) {

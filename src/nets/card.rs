@@ -31,14 +31,19 @@ impl<C: serde::de::DeserializeOwned> Card<C> {
 impl<C: serde::Serialize> Card<C> {
     /// The card's text, headed by a comment saying what wrote it.
     pub fn to_text(&self, header: &str) -> String {
-        let text = ron::ser::to_string_pretty(self, ron::ser::PrettyConfig::default()).expect("a card serializes");
+        let text = ron::ser::to_string_pretty(self, ron::ser::PrettyConfig::default())
+            .expect("a card serializes");
         format!("// {header}\n{text}\n")
     }
 }
 
 /// Tensors as the bytes of a safetensors file.
 pub fn to_bytes(tensors: &HashMap<String, Tensor>) -> Result<Vec<u8>> {
-    let tmp = std::env::temp_dir().join(format!("choreo-ship-{}-{:?}.safetensors", std::process::id(), std::thread::current().id()));
+    let tmp = std::env::temp_dir().join(format!(
+        "choreo-ship-{}-{:?}.safetensors",
+        std::process::id(),
+        std::thread::current().id()
+    ));
     candle_core::safetensors::save(tensors, &tmp)?;
     let bytes = std::fs::read(&tmp);
     let _ = std::fs::remove_file(&tmp);
@@ -64,6 +69,11 @@ pub fn checkpoint_stats(dir: &Path) -> Result<(Vec<f32>, Vec<f32>)> {
 
 /// Takes the statistics out of shipped tensors, leaving the network's.
 pub fn take_stats(tensors: &mut HashMap<String, Tensor>) -> Result<(Vec<f32>, Vec<f32>)> {
-    let mut take = |name: &str| tensors.remove(name).ok_or_else(|| candle_core::Error::Msg(format!("no {name} in the weights"))).and_then(|t| t.to_vec1::<f32>());
+    let mut take = |name: &str| {
+        tensors
+            .remove(name)
+            .ok_or_else(|| candle_core::Error::Msg(format!("no {name} in the weights")))
+            .and_then(|t| t.to_vec1::<f32>())
+    };
     Ok((take("stats.mean")?, take("stats.std")?))
 }

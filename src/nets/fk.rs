@@ -8,8 +8,8 @@
 //! and its cost is the number of tensor operations, not their size.
 
 use crate::body::joints::PARENTS;
-use crate::body::{Skeleton, JOINTS};
-use candle_core::{Device, Result, Tensor, D};
+use crate::body::{JOINTS, Skeleton};
+use candle_core::{D, Device, Result, Tensor};
 
 /// `[..., 3, 3] × [..., 3, 3]` as element-wise products and a sum. For 3×3 matrices this
 /// beats a matrix-multiply kernel, whose threading costs more than the arithmetic.
@@ -80,9 +80,11 @@ impl Fk {
         let mut levels = Vec::new();
         for l in 1..members.len() {
             let js = &members[l];
-            let parents: Vec<u32> = js.iter().map(|&j| place[PARENTS[j] as usize].1 as u32).collect();
+            let parents: Vec<u32> =
+                js.iter().map(|&j| place[PARENTS[j] as usize].1 as u32).collect();
             let locals: Vec<u32> = js.iter().map(|&j| (j - 1) as u32).collect();
-            let offsets: Vec<f32> = js.iter().flat_map(|&j| skeleton.offsets[j].to_array()).collect();
+            let offsets: Vec<f32> =
+                js.iter().flat_map(|&j| skeleton.offsets[j].to_array()).collect();
             levels.push(Level {
                 joints: js.clone(),
                 parents: Tensor::from_vec(parents, js.len(), device)?,
@@ -91,7 +93,8 @@ impl Fk {
             });
         }
         let flat: Vec<usize> = members.iter().flatten().copied().collect();
-        let order: Vec<u32> = (0..JOINTS).map(|j| flat.iter().position(|&f| f == j).unwrap_or(0) as u32).collect();
+        let order: Vec<u32> =
+            (0..JOINTS).map(|j| flat.iter().position(|&f| f == j).unwrap_or(0) as u32).collect();
         Ok(Fk { levels, order: Tensor::from_vec(order, JOINTS, device)?, place })
     }
 
@@ -99,7 +102,12 @@ impl Fk {
     /// position `[b, 3]` and the local rotations of joints 1.. as `[b, n, 3, 3]`, `n` ≥ 21
     /// (joints past `n` keep their parent's orientation: they only move their children, and
     /// the hands have none).
-    pub fn positions(&self, root_rotation: &Tensor, root: &Tensor, local: &Tensor) -> Result<Tensor> {
+    pub fn positions(
+        &self,
+        root_rotation: &Tensor,
+        root: &Tensor,
+        local: &Tensor,
+    ) -> Result<Tensor> {
         Ok(self.forward(root_rotation, root, local)?.positions)
     }
 
@@ -110,10 +118,17 @@ impl Fk {
         let mut rotations = vec![root_rotation.reshape((b, 1, 3, 3))?];
         let mut positions = vec![root.reshape((b, 1, 3))?];
         for level in &self.levels {
-            let parent_rot = rotations.last().expect("the root comes first").index_select(&level.parents, 1)?;
-            let parent_pos = positions.last().expect("the root comes first").index_select(&level.parents, 1)?;
-            positions.push((parent_pos + parent_rot.broadcast_mul(&level.offsets)?.sum(D::Minus1)?)?);
-            let rot = if level.joints.iter().all(|&j| j - 1 < n) { mat3_mul(&parent_rot, &local.index_select(&level.locals, 1)?)? } else { parent_rot };
+            let parent_rot =
+                rotations.last().expect("the root comes first").index_select(&level.parents, 1)?;
+            let parent_pos =
+                positions.last().expect("the root comes first").index_select(&level.parents, 1)?;
+            positions
+                .push((parent_pos + parent_rot.broadcast_mul(&level.offsets)?.sum(D::Minus1)?)?);
+            let rot = if level.joints.iter().all(|&j| j - 1 < n) {
+                mat3_mul(&parent_rot, &local.index_select(&level.locals, 1)?)?
+            } else {
+                parent_rot
+            };
             rotations.push(rot);
         }
         let positions = Tensor::cat(&positions, 1)?.index_select(&self.order, 1)?;
@@ -134,7 +149,9 @@ mod tests {
     #[test]
     fn tensor_fk_matches_the_skeletons_fk() {
         let s = Skeleton::get();
-        let mut local: [Quat; JOINTS] = std::array::from_fn(|j| Quat::from_euler(glam::EulerRot::ZXY, 0.2 * j as f32, -0.1 * j as f32, 0.3));
+        let mut local: [Quat; JOINTS] = std::array::from_fn(|j| {
+            Quat::from_euler(glam::EulerRot::ZXY, 0.2 * j as f32, -0.1 * j as f32, 0.3)
+        });
         local[22] = Quat::IDENTITY;
         local[23] = Quat::IDENTITY;
         let root = Vec3::new(0.5, 0.9, -1.0);
@@ -143,14 +160,22 @@ mod tests {
         let root_rot = Tensor::from_vec(mats(local[0]), (1, 3, 3), &d).unwrap();
         let locals: Vec<f32> = (1..22).flat_map(|j| mats(local[j])).collect();
         let locals = Tensor::from_vec(locals, (1, 21, 3, 3), &d).unwrap();
-        let posed = Fk::new(s, &d).unwrap().forward(&root_rot, &Tensor::from_slice(&root.to_array(), (1, 3), &d).unwrap(), &locals).unwrap();
+        let posed = Fk::new(s, &d)
+            .unwrap()
+            .forward(&root_rot, &Tensor::from_slice(&root.to_array(), (1, 3), &d).unwrap(), &locals)
+            .unwrap();
         let got: Vec<Vec<Vec<f32>>> = posed.positions.to_vec3().unwrap();
         for j in 0..JOINTS {
             let g = Vec3::from_slice(&got[0][j]);
-            assert!(g.distance(want.positions[j]) < 1e-5, "joint {j}: {g} vs {}", want.positions[j]);
+            assert!(
+                g.distance(want.positions[j]) < 1e-5,
+                "joint {j}: {g} vs {}",
+                want.positions[j]
+            );
         }
         // World rotations of some joints, as the skeleton has them.
-        let r: Vec<f32> = posed.rotations_of(&[7, 11, 21], &d).unwrap().flatten_all().unwrap().to_vec1().unwrap();
+        let r: Vec<f32> =
+            posed.rotations_of(&[7, 11, 21], &d).unwrap().flatten_all().unwrap().to_vec1().unwrap();
         for (k, j) in [7, 11, 21].iter().enumerate() {
             let m = mats(want.rotations[*j]);
             for (a, b) in r[k * 9..k * 9 + 9].iter().zip(&m) {

@@ -1,8 +1,8 @@
 //! Transformer pieces written with plain tensor ops, because candle-nn's fused `LayerNorm` and
 //! `softmax_last_dim` have no backward pass (DESIGN.md: gradients silently stop there).
 
-use candle_core::{Module, Result, Tensor, D};
-use candle_nn::{linear, Linear, VarBuilder};
+use candle_core::{D, Module, Result, Tensor};
+use candle_nn::{Linear, VarBuilder, linear};
 
 pub struct LayerNorm {
     weight: Tensor,
@@ -11,7 +11,10 @@ pub struct LayerNorm {
 
 impl LayerNorm {
     pub fn new(dim: usize, vb: VarBuilder) -> Result<Self> {
-        Ok(LayerNorm { weight: vb.get_with_hints(dim, "weight", candle_nn::Init::Const(1.0))?, bias: vb.get_with_hints(dim, "bias", candle_nn::Init::Const(0.0))? })
+        Ok(LayerNorm {
+            weight: vb.get_with_hints(dim, "weight", candle_nn::Init::Const(1.0))?,
+            bias: vb.get_with_hints(dim, "bias", candle_nn::Init::Const(0.0))?,
+        })
     }
 
     pub fn forward(&self, x: &Tensor) -> Result<Tensor> {
@@ -51,7 +54,11 @@ impl EncoderLayer {
         let (b, t, d) = x.dims3()?;
         let h = self.heads;
         let dh = d / h;
-        let qkv = self.qkv.forward(&self.ln1.forward(x)?)?.reshape((b, t, 3, h, dh))?.permute((2, 0, 3, 1, 4))?;
+        let qkv = self
+            .qkv
+            .forward(&self.ln1.forward(x)?)?
+            .reshape((b, t, 3, h, dh))?
+            .permute((2, 0, 3, 1, 4))?;
         let q = qkv.get(0)?.contiguous()?;
         let k = qkv.get(1)?.contiguous()?;
         let v = qkv.get(2)?.contiguous()?;

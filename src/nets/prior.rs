@@ -7,7 +7,7 @@
 use super::rotation::matrices_from_6d;
 use crate::motion::pose::{POSE_FEATURES, POSE_JOINTS};
 use candle_core::{Module, Result, Tensor};
-use candle_nn::{linear, Linear, VarBuilder};
+use candle_nn::{Linear, VarBuilder, linear};
 use serde::{Deserialize, Serialize};
 
 #[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq)]
@@ -54,8 +54,17 @@ impl PosePrior {
         let d = vb.pp("decoder");
         Ok(PosePrior {
             config,
-            encoder: Encoder { l1: linear(POSE_FEATURES, h, e.pp("l1"))?, l2: linear(h, h, e.pp("l2"))?, mu: linear(h, l, e.pp("mu"))?, logvar: linear(h, l, e.pp("logvar"))? },
-            decoder: Decoder { l1: linear(l, h, d.pp("l1"))?, l2: linear(h, h, d.pp("l2"))?, out: linear(h, POSE_FEATURES, d.pp("out"))? },
+            encoder: Encoder {
+                l1: linear(POSE_FEATURES, h, e.pp("l1"))?,
+                l2: linear(h, h, e.pp("l2"))?,
+                mu: linear(h, l, e.pp("mu"))?,
+                logvar: linear(h, l, e.pp("logvar"))?,
+            },
+            decoder: Decoder {
+                l1: linear(l, h, d.pp("l1"))?,
+                l2: linear(h, h, d.pp("l2"))?,
+                out: linear(h, POSE_FEATURES, d.pp("out"))?,
+            },
         })
     }
 

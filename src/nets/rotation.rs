@@ -2,7 +2,7 @@
 //! turned into matrices by Gram–Schmidt, and matrices about the axes from angles. Used where
 //! gradients flow through rotations (the pose prior's decoder, inverse kinematics).
 
-use candle_core::{Result, Tensor, D};
+use candle_core::{D, Result, Tensor};
 
 fn normalize(v: &Tensor) -> Result<Tensor> {
     v.broadcast_div(&(v.sqr()?.sum_keepdim(D::Minus1)? + 1e-8)?.sqrt()?)
@@ -16,7 +16,14 @@ fn component(v: &Tensor, i: usize) -> Result<Tensor> {
 pub fn cross(a: &Tensor, b: &Tensor) -> Result<Tensor> {
     let (a0, a1, a2) = (component(a, 0)?, component(a, 1)?, component(a, 2)?);
     let (b0, b1, b2) = (component(b, 0)?, component(b, 1)?, component(b, 2)?);
-    Tensor::cat(&[((&a1 * &b2)? - (&a2 * &b1)?)?, ((&a2 * &b0)? - (&a0 * &b2)?)?, ((&a0 * &b1)? - (&a1 * &b0)?)?], D::Minus1)
+    Tensor::cat(
+        &[
+            ((&a1 * &b2)? - (&a2 * &b1)?)?,
+            ((&a2 * &b0)? - (&a0 * &b2)?)?,
+            ((&a0 * &b1)? - (&a1 * &b0)?)?,
+        ],
+        D::Minus1,
+    )
 }
 
 /// `[..., 6]` (first column, second column) → `[..., 3, 3]` rotation matrices, column `k` of
@@ -59,7 +66,8 @@ mod tests {
         // Scaled and skewed columns still give the rotation.
         let a = m.x_axis * 2.0;
         let b = m.y_axis + m.x_axis * 0.3;
-        let x = Tensor::from_vec([a.to_array(), b.to_array()].concat(), (1, 6), &Device::Cpu).unwrap();
+        let x =
+            Tensor::from_vec([a.to_array(), b.to_array()].concat(), (1, 6), &Device::Cpu).unwrap();
         let r: Vec<Vec<Vec<f32>>> = matrices_from_6d(&x).unwrap().to_vec3().unwrap();
         for (k, col) in [m.x_axis, m.y_axis, m.z_axis].iter().enumerate() {
             let got = Vec3::new(r[0][0][k], r[0][1][k], r[0][2][k]);
@@ -70,7 +78,11 @@ mod tests {
     #[test]
     fn axis_rotations_match_glam() {
         let angles = Tensor::new(&[0.3f32, -1.1], &Device::Cpu).unwrap();
-        for (axis, f) in [(0, Mat3::from_rotation_x as fn(f32) -> Mat3), (1, Mat3::from_rotation_y), (2, Mat3::from_rotation_z)] {
+        for (axis, f) in [
+            (0, Mat3::from_rotation_x as fn(f32) -> Mat3),
+            (1, Mat3::from_rotation_y),
+            (2, Mat3::from_rotation_z),
+        ] {
             let r: Vec<Vec<Vec<f32>>> = about_axis(&angles, axis).unwrap().to_vec3().unwrap();
             for (i, a) in [0.3f32, -1.1].iter().enumerate() {
                 let m = f(*a);

@@ -28,12 +28,12 @@ impl Rng {
         let mut r = Rng::at_step(seed, h);
         // A few draws to spread names that differ in one letter.
         for _ in 0..4 {
-            r.next();
+            r.next_u64();
         }
         r
     }
 
-    pub fn next(&mut self) -> u64 {
+    pub fn next_u64(&mut self) -> u64 {
         let r = &mut self.0;
         *r ^= *r << 13;
         *r ^= *r >> 7;
@@ -43,12 +43,12 @@ impl Rng {
 
     /// Uniform in `0..n` (`n` ≥ 1).
     pub fn below(&mut self, n: usize) -> usize {
-        (self.next() % n.max(1) as u64) as usize
+        (self.next_u64() % n.max(1) as u64) as usize
     }
 
     /// Uniform in (0, 1].
     pub fn unit(&mut self) -> f64 {
-        ((self.next() >> 11) as f64 + 1.0) / (1u64 << 53) as f64
+        ((self.next_u64() >> 11) as f64 + 1.0) / (1u64 << 53) as f64
     }
 
     /// Standard normal (Box–Muller).
@@ -61,7 +61,11 @@ impl Rng {
 /// A `VarBuilder` over `varmap` whose new variables are drawn from `seed` and their names,
 /// with the distribution each layer asks for (the same `Init` candle would use).
 pub fn var_builder(varmap: &VarMap, seed: u64, device: &Device) -> VarBuilder<'static> {
-    VarBuilder::from_backend(Box::new(Seeded { varmap: varmap.clone(), seed }), DType::F32, device.clone())
+    VarBuilder::from_backend(
+        Box::new(Seeded { varmap: varmap.clone(), seed }),
+        DType::F32,
+        device.clone(),
+    )
 }
 
 struct Seeded {
@@ -72,8 +76,12 @@ struct Seeded {
 /// `n` values of `init` for a tensor of `shape`, drawn from `rng`.
 fn draw(init: Init, shape: &Shape, rng: &mut Rng) -> Vec<f32> {
     let n = shape.elem_count();
-    let uniform = |rng: &mut Rng, lo: f64, up: f64| (0..n).map(|_| (lo + (up - lo) * rng.unit()) as f32).collect();
-    let normal = |rng: &mut Rng, mean: f64, stdev: f64| (0..n).map(|_| (mean + stdev * rng.normal() as f64) as f32).collect();
+    let uniform = |rng: &mut Rng, lo: f64, up: f64| {
+        (0..n).map(|_| (lo + (up - lo) * rng.unit()) as f32).collect()
+    };
+    let normal = |rng: &mut Rng, mean: f64, stdev: f64| {
+        (0..n).map(|_| (mean + stdev * rng.normal() as f64) as f32).collect()
+    };
     match init {
         Init::Const(c) => vec![c as f32; n],
         Init::Uniform { lo, up } => uniform(rng, lo, up),
@@ -81,7 +89,9 @@ fn draw(init: Init, shape: &Shape, rng: &mut Rng) -> Vec<f32> {
         Init::Kaiming { dist, fan, non_linearity } => {
             let std = non_linearity.gain() / (fan.for_shape(shape) as f64).sqrt();
             match dist {
-                candle_nn::init::NormalOrUniform::Uniform => uniform(rng, -(3f64.sqrt()) * std, 3f64.sqrt() * std),
+                candle_nn::init::NormalOrUniform::Uniform => {
+                    uniform(rng, -(3f64.sqrt()) * std, 3f64.sqrt() * std)
+                }
                 candle_nn::init::NormalOrUniform::Normal => normal(rng, 0.0, std),
             }
         }
@@ -89,7 +99,14 @@ fn draw(init: Init, shape: &Shape, rng: &mut Rng) -> Vec<f32> {
 }
 
 impl SimpleBackend for Seeded {
-    fn get(&self, shape: Shape, name: &str, init: Init, dtype: DType, device: &Device) -> Result<Tensor> {
+    fn get(
+        &self,
+        shape: Shape,
+        name: &str,
+        init: Init,
+        dtype: DType,
+        device: &Device,
+    ) -> Result<Tensor> {
         let mut data = self.varmap.data().lock().unwrap();
         if let Some(var) = data.get(name) {
             let t = var.as_tensor();
@@ -122,7 +139,9 @@ mod tests {
     fn the_same_seed_gives_the_same_weights_and_another_seed_other_weights() {
         let weights = |seed| {
             let varmap = VarMap::new();
-            let layer = candle_nn::linear(8, 4, var_builder(&varmap, seed, &Device::Cpu).pp("proj")).unwrap();
+            let layer =
+                candle_nn::linear(8, 4, var_builder(&varmap, seed, &Device::Cpu).pp("proj"))
+                    .unwrap();
             layer.weight().flatten_all().unwrap().to_vec1::<f32>().unwrap()
         };
         assert_eq!(weights(5), weights(5));
@@ -132,7 +151,8 @@ mod tests {
     #[test]
     fn a_linear_layer_gets_candles_distributions() {
         let varmap = VarMap::new();
-        let layer = candle_nn::linear(64, 512, var_builder(&varmap, 1, &Device::Cpu).pp("w")).unwrap();
+        let layer =
+            candle_nn::linear(64, 512, var_builder(&varmap, 1, &Device::Cpu).pp("w")).unwrap();
         // Weights: Kaiming normal, ReLU gain √2, fan-in 64 → standard deviation √2/8.
         let w = layer.weight().flatten_all().unwrap().to_vec1::<f32>().unwrap();
         let mean = w.iter().sum::<f32>() / w.len() as f32;

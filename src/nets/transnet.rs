@@ -17,8 +17,8 @@
 
 use super::layers::{EncoderLayer, LayerNorm};
 use crate::motion::features::FEATURES;
-use candle_core::{Module, Result, Tensor, D};
-use candle_nn::{linear, Linear, VarBuilder};
+use candle_core::{D, Module, Result, Tensor};
+use candle_nn::{Linear, VarBuilder, linear};
 use serde::{Deserialize, Serialize};
 
 #[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq)]
@@ -39,12 +39,36 @@ pub struct TransNetConfig {
 
 impl TransNetConfig {
     /// The paper's window: 60 seed frames, 59 infilled, the anchor; 3 layers, 8 heads, width 512.
-    pub const PAPER: TransNetConfig = TransNetConfig { frames: 120, seed: 60, d_model: 512, heads: 8, layers: 3, ff: 1024, interpolate: true };
+    pub const PAPER: TransNetConfig = TransNetConfig {
+        frames: 120,
+        seed: 60,
+        d_model: 512,
+        heads: 8,
+        layers: 3,
+        ff: 1024,
+        interpolate: true,
+    };
     /// What trains on two CPU cores: a 30-frame seed (WalkNet's K, all the engine keeps of the
     /// walk anyway), 59 infilled frames (2 s), the anchor; width 256.
-    pub const SMALL: TransNetConfig = TransNetConfig { frames: 90, seed: 30, d_model: 256, heads: 8, layers: 3, ff: 512, interpolate: true };
+    pub const SMALL: TransNetConfig = TransNetConfig {
+        frames: 90,
+        seed: 30,
+        d_model: 256,
+        heads: 8,
+        layers: 3,
+        ff: 512,
+        interpolate: true,
+    };
     /// For tests.
-    pub const TINY: TransNetConfig = TransNetConfig { frames: 40, seed: 10, d_model: 32, heads: 4, layers: 1, ff: 64, interpolate: true };
+    pub const TINY: TransNetConfig = TransNetConfig {
+        frames: 40,
+        seed: 10,
+        d_model: 32,
+        heads: 4,
+        layers: 1,
+        ff: 64,
+        interpolate: true,
+    };
 
     /// The frames a full mask covers: between the seed and the anchor.
     pub fn infilled(&self) -> std::ops::Range<usize> {
@@ -67,14 +91,27 @@ impl TransNet {
         Ok(TransNet {
             config,
             input: linear(FEATURES + 1, d, vb.pp("input"))?,
-            positions: vb.get_with_hints((config.frames, d), "positions", candle_nn::Init::Randn { mean: 0.0, stdev: 0.02 })?,
-            layers: (0..config.layers).map(|i| EncoderLayer::new(d, config.heads, config.ff, vb.pp(format!("layer{i}")))).collect::<Result<_>>()?,
+            positions: vb.get_with_hints(
+                (config.frames, d),
+                "positions",
+                candle_nn::Init::Randn { mean: 0.0, stdev: 0.02 },
+            )?,
+            layers: (0..config.layers)
+                .map(|i| EncoderLayer::new(d, config.heads, config.ff, vb.pp(format!("layer{i}"))))
+                .collect::<Result<_>>()?,
             norm: LayerNorm::new(d, vb.pp("norm"))?,
             output: if config.interpolate {
                 // Small, so that the network starts out close to interpolation's answer.
                 let o = vb.pp("output");
-                let w = o.get_with_hints((FEATURES, d), "weight", candle_nn::Init::Randn { mean: 0.0, stdev: 1e-3 })?;
-                Linear::new(w, Some(o.get_with_hints(FEATURES, "bias", candle_nn::Init::Const(0.0))?))
+                let w = o.get_with_hints(
+                    (FEATURES, d),
+                    "weight",
+                    candle_nn::Init::Randn { mean: 0.0, stdev: 1e-3 },
+                )?;
+                Linear::new(
+                    w,
+                    Some(o.get_with_hints(FEATURES, "bias", candle_nn::Init::Const(0.0))?),
+                )
             } else {
                 linear(d, FEATURES, vb.pp("output"))?
             },

@@ -6,7 +6,7 @@
 use super::layers::{EncoderLayer, LayerNorm};
 use crate::motion::features::FEATURES;
 use candle_core::{Module, Result, Tensor};
-use candle_nn::{linear, Linear, VarBuilder};
+use candle_nn::{Linear, VarBuilder, linear};
 use serde::{Deserialize, Serialize};
 
 #[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq)]
@@ -33,15 +33,40 @@ pub struct WalkNetConfig {
 
 impl WalkNetConfig {
     /// The paper's: 3 layers, 8 heads, width 512.
-    pub const PAPER: WalkNetConfig = WalkNetConfig { frames: 30, d_model: 512, heads: 8, layers: 3, ff: 1024, residual: false, extrapolate_root: false };
+    pub const PAPER: WalkNetConfig = WalkNetConfig {
+        frames: 30,
+        d_model: 512,
+        heads: 8,
+        layers: 3,
+        ff: 1024,
+        residual: false,
+        extrapolate_root: false,
+    };
     /// What trains on two CPU cores (DESIGN.md: width 256 runs ≈3× faster than 512).
-    pub const SMALL: WalkNetConfig = WalkNetConfig { frames: 30, d_model: 256, heads: 8, layers: 3, ff: 512, residual: false, extrapolate_root: false };
+    pub const SMALL: WalkNetConfig = WalkNetConfig {
+        frames: 30,
+        d_model: 256,
+        heads: 8,
+        layers: 3,
+        ff: 512,
+        residual: false,
+        extrapolate_root: false,
+    };
     /// For tests.
-    pub const TINY: WalkNetConfig = WalkNetConfig { frames: 30, d_model: 32, heads: 4, layers: 1, ff: 64, residual: false, extrapolate_root: false };
+    pub const TINY: WalkNetConfig = WalkNetConfig {
+        frames: 30,
+        d_model: 32,
+        heads: 4,
+        layers: 1,
+        ff: 64,
+        residual: false,
+        extrapolate_root: false,
+    };
 
     /// Multiply–adds of one forward pass over one window, ×2 for FLOPs.
     pub fn flops(&self) -> u64 {
-        let (k, d, f, l) = (self.frames as u64, self.d_model as u64, self.ff as u64, self.layers as u64);
+        let (k, d, f, l) =
+            (self.frames as u64, self.d_model as u64, self.ff as u64, self.layers as u64);
         let io = 2 * k * FEATURES as u64 * d * 2;
         let per_layer = 2 * k * (4 * d * d + 2 * d * f) + 2 * 2 * k * k * d;
         io + l * per_layer
@@ -63,8 +88,14 @@ impl WalkNet {
         Ok(WalkNet {
             config,
             input: linear(FEATURES, d, vb.pp("input"))?,
-            positions: vb.get_with_hints((config.frames, d), "positions", candle_nn::Init::Randn { mean: 0.0, stdev: 0.02 })?,
-            layers: (0..config.layers).map(|i| EncoderLayer::new(d, config.heads, config.ff, vb.pp(format!("layer{i}")))).collect::<Result<_>>()?,
+            positions: vb.get_with_hints(
+                (config.frames, d),
+                "positions",
+                candle_nn::Init::Randn { mean: 0.0, stdev: 0.02 },
+            )?,
+            layers: (0..config.layers)
+                .map(|i| EncoderLayer::new(d, config.heads, config.ff, vb.pp(format!("layer{i}"))))
+                .collect::<Result<_>>()?,
             norm: LayerNorm::new(d, vb.pp("norm"))?,
             output: linear(d, FEATURES, vb.pp("output"))?,
         })
@@ -92,7 +123,9 @@ impl WalkNet {
         mask[0] = 1.0;
         mask[2] = 1.0;
         let mask = Tensor::from_vec(mask, (1, 1, FEATURES), x.device())?;
-        let ahead = Tensor::arange(1u32, k as u32 + 1, x.device())?.to_dtype(x.dtype())?.reshape((1, k, 1))?;
+        let ahead = Tensor::arange(1u32, k as u32 + 1, x.device())?
+            .to_dtype(x.dtype())?
+            .reshape((1, k, 1))?;
         y + velocity.broadcast_mul(&mask)?.broadcast_mul(&ahead)?
     }
 }

@@ -55,7 +55,11 @@ impl Step {
     /// A few words for progress reports: "walk 4.2 m to bed", "sit on", "wait 2 s".
     pub fn describe(&self) -> String {
         match self {
-            Step::Walk(w) => format!("walk {:.1} m{}", w.length, w.target.as_ref().map(|t| format!(" to {t}")).unwrap_or_default()),
+            Step::Walk(w) => format!(
+                "walk {:.1} m{}",
+                w.length,
+                w.target.as_ref().map(|t| format!(" to {t}")).unwrap_or_default()
+            ),
             Step::Act(a) => a.action.clone(),
             Step::Wait(w) => format!("wait {} s", w.duration),
         }
@@ -133,8 +137,12 @@ pub fn p3(v: glam::Vec3) -> P3 {
 
 impl Plan {
     pub fn to_ron(&self) -> String {
-        let config = ron::ser::PrettyConfig::new().depth_limit(4).indentor("  ".to_string()).struct_names(true);
-        ron::ser::to_string_pretty(self, config).unwrap_or_else(|e| format!("// plan could not be serialized: {e}"))
+        let config = ron::ser::PrettyConfig::new()
+            .depth_limit(4)
+            .indentor("  ".to_string())
+            .struct_names(true);
+        ron::ser::to_string_pretty(self, config)
+            .unwrap_or_else(|e| format!("// plan could not be serialized: {e}"))
     }
 
     pub fn from_ron(text: &str) -> Result<Plan, String> {
@@ -148,8 +156,17 @@ impl Plan {
             .filter_map(|s| match s {
                 Step::Act(a) => Some(match &a.anchor {
                     Some(anchor) => {
-                        let errs: Vec<String> = anchor.errors.iter().map(|(j, e)| format!("{j} {:.1} cm", e * 100.0)).collect();
-                        format!("line {} `{}`: anchor pose within {}", a.line, a.action, errs.join(", "))
+                        let errs: Vec<String> = anchor
+                            .errors
+                            .iter()
+                            .map(|(j, e)| format!("{j} {:.1} cm", e * 100.0))
+                            .collect();
+                        format!(
+                            "line {} `{}`: anchor pose within {}",
+                            a.line,
+                            a.action,
+                            errs.join(", ")
+                        )
                     }
                     None => format!("line {} `{}`: no anchor pose solved", a.line, a.action),
                 }),

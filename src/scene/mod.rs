@@ -52,7 +52,12 @@ pub struct Scene {
 }
 
 impl Scene {
-    fn new(name: String, up: UpChoice, objects: Vec<SceneObject>, default_start: Option<(f32, f32)>) -> Result<Scene, SceneError> {
+    fn new(
+        name: String,
+        up: UpChoice,
+        objects: Vec<SceneObject>,
+        default_start: Option<(f32, f32)>,
+    ) -> Result<Scene, SceneError> {
         let mut bounds = Aabb::empty();
         for o in &objects {
             bounds.union(&o.aabb);
@@ -62,7 +67,8 @@ impl Scene {
         for o in &mut objects {
             o.footprint = surfaces::footprint(o, floor_height);
         }
-        let mut scene = Scene { name, up, objects, floor_height, bounds, default_start, warnings: Vec::new() };
+        let mut scene =
+            Scene { name, up, objects, floor_height, bounds, default_start, warnings: Vec::new() };
         if let Some(w) = surfaces::up_axis_warning(&scene) {
             scene.warnings.push(w);
         }

@@ -2,7 +2,7 @@
 //! toward a point. These are the measurements the standard library's heuristics are written
 //! against; each one is computed from the mesh, not from the bounding box, where it matters.
 
-use super::geometry::{closest_point_in_triangle_2d, Aabb, Triangle};
+use super::geometry::{Aabb, Triangle, closest_point_in_triangle_2d};
 use super::{Scene, SceneObject};
 use glam::{Vec2, Vec3};
 
@@ -19,8 +19,10 @@ pub const SEAT_MIN_AREA: f32 = 0.08;
 /// The floor height: the top of an object called floor if there is one, otherwise the lowest
 /// height holding a large share of the scene's upward-facing area.
 pub fn floor_height(objects: &[SceneObject], bounds: &Aabb) -> f32 {
-    let floors: Vec<&SceneObject> = objects.iter().filter(|o| o.category.contains("floor")).collect();
-    let candidates: Vec<&SceneObject> = if floors.is_empty() { objects.iter().collect() } else { floors };
+    let floors: Vec<&SceneObject> =
+        objects.iter().filter(|o| o.category.contains("floor")).collect();
+    let candidates: Vec<&SceneObject> =
+        if floors.is_empty() { objects.iter().collect() } else { floors };
     let bin = 0.02;
     let mut bins: std::collections::BTreeMap<i32, (f32, f32)> = Default::default();
     for o in &candidates {
@@ -38,10 +40,7 @@ pub fn floor_height(objects: &[SceneObject], bounds: &Aabb) -> f32 {
     if max_area <= 0.0 {
         return bounds.min.y;
     }
-    bins.values()
-        .find(|b| b.0 >= 0.25 * max_area)
-        .map(|b| b.1 / b.0)
-        .unwrap_or(bounds.min.y)
+    bins.values().find(|b| b.0 >= 0.25 * max_area).map(|b| b.1 / b.0).unwrap_or(bounds.min.y)
 }
 
 /// A hint when the geometry looks like it has the other up axis: floors and table tops are
@@ -90,13 +89,19 @@ pub struct FootprintTriangle {
 pub fn footprint(o: &SceneObject, floor: f32) -> Vec<FootprintTriangle> {
     let lo = floor + SLAB_LOW;
     let hi = floor + SLAB_HIGH;
-    let inside: Vec<&Triangle> = o.triangles.iter().filter(|t| t.max_y() >= lo && t.min_y() <= hi).collect();
-    let chosen: Vec<&Triangle> = if inside.is_empty() { o.triangles.iter().collect() } else { inside };
+    let inside: Vec<&Triangle> =
+        o.triangles.iter().filter(|t| t.max_y() >= lo && t.min_y() <= hi).collect();
+    let chosen: Vec<&Triangle> =
+        if inside.is_empty() { o.triangles.iter().collect() } else { inside };
     chosen
         .into_iter()
         .map(|t| {
             let xz = t.xz();
-            FootprintTriangle { xz, min: xz[0].min(xz[1]).min(xz[2]), max: xz[0].max(xz[1]).max(xz[2]) }
+            FootprintTriangle {
+                xz,
+                min: xz[0].min(xz[1]).min(xz[2]),
+                max: xz[0].max(xz[1]).max(xz[2]),
+            }
         })
         .collect()
 }
@@ -153,11 +158,19 @@ impl FloorBox {
             // Ties (squares, circles) keep the first, axis-aligned, orientation.
             if best.as_ref().is_none_or(|b| area < b.0 * 0.999) {
                 let mid = (lo + hi) * 0.5;
-                let b = FloorBox { centre: u * mid.x + v * mid.y, axes: [u, v], half: [(hi.x - lo.x) * 0.5, (hi.y - lo.y) * 0.5] };
+                let b = FloorBox {
+                    centre: u * mid.x + v * mid.y,
+                    axes: [u, v],
+                    half: [(hi.x - lo.x) * 0.5, (hi.y - lo.y) * 0.5],
+                };
                 best = Some((area, b));
             }
         }
-        best.map(|b| b.1).unwrap_or(FloorBox { centre: Vec2::ZERO, axes: [Vec2::X, Vec2::Y], half: [0.0, 0.0] })
+        best.map(|b| b.1).unwrap_or(FloorBox {
+            centre: Vec2::ZERO,
+            axes: [Vec2::X, Vec2::Y],
+            half: [0.0, 0.0],
+        })
     }
 
     /// The side that `p` is most clearly outside of: its outward normal and which axis it is on.
@@ -199,7 +212,8 @@ pub fn face_at_height(scene: &Scene, object: usize, from: Vec3, h: f32) -> (Vec3
     // Recessed mesh: cast back into the object from in front of the face.
     let origin = Vec3::new(on_face.x + n.x * 0.3, y, on_face.y + n.y * 0.3);
     let dir = Vec3::new(-n.x, 0.0, -n.y);
-    let hit = o.triangles.iter().filter_map(|tr| tr.ray_hit(origin, dir)).fold(f32::INFINITY, f32::min);
+    let hit =
+        o.triangles.iter().filter_map(|tr| tr.ray_hit(origin, dir)).fold(f32::INFINITY, f32::min);
     let depth = if hit.is_finite() { (hit - 0.3).clamp(0.0, 0.35) } else { 0.0 };
     let p = on_face - n * depth;
     (Vec3::new(p.x, y, p.y), Vec3::new(n.x, 0.0, n.y))
@@ -267,8 +281,16 @@ pub fn horizontal_surfaces(scene: &Scene, object: usize) -> Vec<Surface> {
 }
 
 /// The largest horizontal surface of the object within a height range above the floor.
-pub fn surface_in_range(scene: &Scene, object: usize, lo: f32, hi: f32, min_area: f32) -> Option<Surface> {
-    horizontal_surfaces(scene, object).into_iter().find(|s| s.height >= lo && s.height <= hi && s.area >= min_area)
+pub fn surface_in_range(
+    scene: &Scene,
+    object: usize,
+    lo: f32,
+    hi: f32,
+    min_area: f32,
+) -> Option<Surface> {
+    horizontal_surfaces(scene, object)
+        .into_iter()
+        .find(|s| s.height >= lo && s.height <= hi && s.area >= min_area)
 }
 
 /// The highest horizontal surface with some area (a table top, a shelf top).
@@ -347,7 +369,11 @@ pub fn seat(scene: &Scene, object: usize, from: Vec3) -> Option<Seat> {
         for di in -r..=r {
             for dj in -r..=r {
                 let (a, b) = (i as i64 + di, j as i64 + dj);
-                let outside = a < 0 || b < 0 || a >= nx as i64 || b >= nz as i64 || !inside[a as usize * nz + b as usize];
+                let outside = a < 0
+                    || b < 0
+                    || a >= nx as i64
+                    || b >= nz as i64
+                    || !inside[a as usize * nz + b as usize];
                 if outside {
                     best = best.min(((di * di + dj * dj) as f32).sqrt() * step);
                 }
@@ -417,7 +443,8 @@ fn seat_at(scene: &Scene, object: usize, s: &Surface, p: Vec2, from2: Vec2) -> S
     }
     let nearest = hits.iter().map(|h| h.0).fold(f32::INFINITY, f32::min);
     let back: Vec2 = hits.iter().filter(|h| h.0 <= nearest + 0.05).map(|h| h.1).sum();
-    let seat_box = FloorBox::of_points(&s.triangles.iter().flat_map(|t| t.xz()).collect::<Vec<_>>());
+    let seat_box =
+        FloorBox::of_points(&s.triangles.iter().flat_map(|t| t.xz()).collect::<Vec<_>>());
     let (facing, has_backrest) = if nearest.is_finite() && back.length() > 1e-3 {
         // Furniture is box-like: square the facing to the seat's sides (a corner between a
         // backrest and an arm would otherwise face diagonally).
@@ -468,7 +495,11 @@ fn leg_room(scene: &Scene, object: usize, seat: &Seat) -> bool {
                 if k == object || other.aabb.distance_xz(Vec2::new(o.x, o.z)) > reach {
                     continue;
                 }
-                if other.triangles.iter().any(|t| t.ray_hit(o, seat.facing).is_some_and(|d| d < reach)) {
+                if other
+                    .triangles
+                    .iter()
+                    .any(|t| t.ray_hit(o, seat.facing).is_some_and(|d| d < reach))
+                {
                     return false;
                 }
             }

@@ -17,22 +17,38 @@ fn replace(dir: &Path, name: &str, write: impl FnOnce(&Path) -> Result<()>) -> R
 /// Weights (`model.safetensors`), Adam moments (`adam.safetensors`), normalization statistics
 /// if any (`stats.safetensors`: `mean`, `std`) and the run's state (`state.json`), in that
 /// order: the state, which says which step the files are of, comes last.
-pub fn save_checkpoint(dir: &Path, varmap: &VarMap, adam: &Adam, stats: Option<(&[f32], &[f32])>, state: &impl serde::Serialize) -> Result<()> {
+pub fn save_checkpoint(
+    dir: &Path,
+    varmap: &VarMap,
+    adam: &Adam,
+    stats: Option<(&[f32], &[f32])>,
+    state: &impl serde::Serialize,
+) -> Result<()> {
     std::fs::create_dir_all(dir)?;
     if let Some((mean, std)) = stats {
         let d = Device::Cpu;
-        let t = std::collections::HashMap::from([("mean".to_string(), Tensor::from_slice(mean, mean.len(), &d)?), ("std".to_string(), Tensor::from_slice(std, std.len(), &d)?)]);
+        let t = std::collections::HashMap::from([
+            ("mean".to_string(), Tensor::from_slice(mean, mean.len(), &d)?),
+            ("std".to_string(), Tensor::from_slice(std, std.len(), &d)?),
+        ]);
         replace(dir, "stats.safetensors", |p| candle_core::safetensors::save(&t, p))?;
     }
     replace(dir, "model.safetensors", |p| varmap.save(p))?;
     replace(dir, "adam.safetensors", |p| candle_core::safetensors::save(&adam.state(), p))?;
-    let text = serde_json::to_string_pretty(state).map_err(|e| candle_core::Error::Msg(e.to_string()))?;
+    let text =
+        serde_json::to_string_pretty(state).map_err(|e| candle_core::Error::Msg(e.to_string()))?;
     replace(dir, "state.json", |p| Ok(std::fs::write(p, text)?))
 }
 
 /// Adam over every variable of a model.
 pub fn adam_for(varmap: &VarMap, lr: f64) -> Result<Adam> {
-    let vars: Vec<_> = varmap.data().lock().map_err(|_| candle_core::Error::Msg("the variables' lock is poisoned".into()))?.iter().map(|(k, v)| (k.clone(), v.clone())).collect();
+    let vars: Vec<_> = varmap
+        .data()
+        .lock()
+        .map_err(|_| candle_core::Error::Msg("the variables' lock is poisoned".into()))?
+        .iter()
+        .map(|(k, v)| (k.clone(), v.clone()))
+        .collect();
     Adam::new(vars, lr)
 }
 
@@ -40,7 +56,9 @@ pub fn adam_for(varmap: &VarMap, lr: f64) -> Result<Adam> {
 pub fn saved_state<S: serde::de::DeserializeOwned>(dir: &Path) -> Result<Option<S>> {
     let path = dir.join("state.json");
     match std::fs::read_to_string(&path) {
-        Ok(text) => serde_json::from_str(&text).map(Some).map_err(|e| candle_core::Error::Msg(format!("{}: {e}", path.display()))),
+        Ok(text) => serde_json::from_str(&text)
+            .map(Some)
+            .map_err(|e| candle_core::Error::Msg(format!("{}: {e}", path.display()))),
         Err(_) => Ok(None),
     }
 }
@@ -48,6 +66,9 @@ pub fn saved_state<S: serde::de::DeserializeOwned>(dir: &Path) -> Result<Option<
 /// Weights and Adam moments of the checkpoint in `dir`, at `step`.
 pub fn load_weights(dir: &Path, varmap: &mut VarMap, adam: &mut Adam, step: u64) -> Result<()> {
     varmap.load(dir.join("model.safetensors"))?;
-    adam.load_state(&candle_core::safetensors::load(dir.join("adam.safetensors"), &Device::Cpu)?, step);
+    adam.load_state(
+        &candle_core::safetensors::load(dir.join("adam.safetensors"), &Device::Cpu)?,
+        step,
+    );
     Ok(())
 }

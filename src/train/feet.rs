@@ -19,7 +19,7 @@
 use crate::body::Skeleton;
 use crate::motion::features::FEATURES;
 use crate::nets::fk::Fk;
-use candle_core::{DType, Device, Result, Tensor, D};
+use candle_core::{D, DType, Device, Result, Tensor};
 
 /// Ankles and toes.
 pub const FOOT_JOINTS: [u32; 4] = [7, 8, 10, 11];
@@ -51,14 +51,21 @@ impl FootLoss {
             mean: Tensor::from_slice(mean, FEATURES, device)?,
             std: Tensor::from_slice(std, FEATURES, device)?,
             joints: Tensor::from_slice(&FOOT_JOINTS, FOOT_JOINTS.len(), device)?,
-            frame_weights: Tensor::from_vec(w.into_iter().map(|x| x / m).collect::<Vec<_>>(), (1, frames, 1, 1), device)?,
+            frame_weights: Tensor::from_vec(
+                w.into_iter().map(|x| x / m).collect::<Vec<_>>(),
+                (1, frames, 1, 1),
+                device,
+            )?,
         })
     }
 
     /// The foot joints `[b, t, 4, 3]` (metres, canonical frame) of normalized frames `[b, t, 219]`.
     pub fn feet(&self, normalized: &Tensor) -> Result<Tensor> {
         let (b, t, _) = normalized.dims3()?;
-        let f = normalized.broadcast_mul(&self.std)?.broadcast_add(&self.mean)?.reshape((b * t, FEATURES))?;
+        let f = normalized
+            .broadcast_mul(&self.std)?
+            .broadcast_add(&self.mean)?
+            .reshape((b * t, FEATURES))?;
         let root = f.narrow(1, 0, 3)?;
         let root_rotation = f.narrow(1, 3, 9)?.reshape((b * t, 3, 3))?;
         let local = f.narrow(1, 12, FEATURES - 12)?.reshape((b * t, (FEATURES - 12) / 9, 3, 3))?;
@@ -68,14 +75,26 @@ impl FootLoss {
 
     /// Both terms for a prediction `[b, K, 219]` of the frames after `before` (frames whose
     /// last is the one the first prediction follows), against `target`.
-    pub fn terms(&self, before: &Tensor, prediction: &Tensor, target: &Tensor) -> Result<FootTerms> {
+    pub fn terms(
+        &self,
+        before: &Tensor,
+        prediction: &Tensor,
+        target: &Tensor,
+    ) -> Result<FootTerms> {
         let k = prediction.dim(1)?;
         let last = self.feet(&before.narrow(1, before.dim(1)? - 1, 1)?)?;
         let (predicted, truth) = (self.feet(prediction)?, self.feet(target)?.detach());
-        let position = (&predicted - &truth)?.sqr()?.sum(D::Minus1)?.unsqueeze(3)?.broadcast_mul(&self.frame_weights)?.mean_all()?;
+        let position = (&predicted - &truth)?
+            .sqr()?
+            .sum(D::Minus1)?
+            .unsqueeze(3)?
+            .broadcast_mul(&self.frame_weights)?
+            .mean_all()?;
         let before = Tensor::cat(&[last.clone(), predicted.narrow(1, 0, k - 1)?], 1)?;
         let true_before = Tensor::cat(&[last.detach(), truth.narrow(1, 0, k - 1)?], 1)?;
-        let planted = horizontal_sq(&(&truth - &true_before)?)?.lt(PLANTED_STEP * PLANTED_STEP)?.to_dtype(DType::F32)?;
+        let planted = horizontal_sq(&(&truth - &true_before)?)?
+            .lt(PLANTED_STEP * PLANTED_STEP)?
+            .to_dtype(DType::F32)?;
         let slide = horizontal_sq(&(&predicted - &before)?)?;
         let count = (planted.sum_all()? + 1.0)?;
         let contact = (slide * &planted)?.sum_all()?.div(&count)?;
@@ -86,17 +105,33 @@ impl FootLoss {
     /// 1 on infilled frames) marks, the others given as in `target`. Position is judged on the
     /// infilled frames; a step counts when either of its frames is infilled, so the steps into
     /// and out of the given frames are judged too.
-    pub fn masked_terms(&self, prediction: &Tensor, target: &Tensor, mask: &Tensor) -> Result<FootTerms> {
+    pub fn masked_terms(
+        &self,
+        prediction: &Tensor,
+        target: &Tensor,
+        mask: &Tensor,
+    ) -> Result<FootTerms> {
         let (b, m, _) = prediction.dims3()?;
-        let shown = (prediction.broadcast_mul(mask)? + target.broadcast_mul(&mask.affine(-1.0, 1.0)?)?)?;
+        let shown =
+            (prediction.broadcast_mul(mask)? + target.broadcast_mul(&mask.affine(-1.0, 1.0)?)?)?;
         let (predicted, truth) = (self.feet(&shown)?, self.feet(target)?.detach());
         let frames = mask.unsqueeze(3)?;
         let joints = FOOT_JOINTS.len() as f64;
         let infilled = (mask.sum_all()?.to_scalar::<f32>()? as f64 * b as f64 * joints).max(1.0);
-        let position = ((&predicted - &truth)?.sqr()?.sum(D::Minus1)?.unsqueeze(3)?.broadcast_mul(&frames)?.sum_all()? / infilled)?;
-        let horizontal = |p: &Tensor| horizontal_sq(&(p.narrow(1, 1, m - 1)? - p.narrow(1, 0, m - 1)?)?);
+        let position = ((&predicted - &truth)?
+            .sqr()?
+            .sum(D::Minus1)?
+            .unsqueeze(3)?
+            .broadcast_mul(&frames)?
+            .sum_all()?
+            / infilled)?;
+        let horizontal =
+            |p: &Tensor| horizontal_sq(&(p.narrow(1, 1, m - 1)? - p.narrow(1, 0, m - 1)?)?);
         let involved = frames.narrow(1, 1, m - 1)?.maximum(&frames.narrow(1, 0, m - 1)?)?;
-        let planted = horizontal(&truth)?.lt(PLANTED_STEP * PLANTED_STEP)?.to_dtype(DType::F32)?.broadcast_mul(&involved)?;
+        let planted = horizontal(&truth)?
+            .lt(PLANTED_STEP * PLANTED_STEP)?
+            .to_dtype(DType::F32)?
+            .broadcast_mul(&involved)?;
         let count = (planted.sum_all()? + 1.0)?;
         let contact = (horizontal(&predicted)? * &planted)?.sum_all()?.div(&count)?;
         Ok(FootTerms { position, contact })
@@ -115,7 +150,10 @@ mod tests {
     use glam::{Quat, Vec3};
 
     fn frames(roots: &[Vec3]) -> Tensor {
-        let data: Vec<f32> = roots.iter().flat_map(|r| encode_frame(*r, &[Quat::IDENTITY; crate::body::JOINTS])).collect();
+        let data: Vec<f32> = roots
+            .iter()
+            .flat_map(|r| encode_frame(*r, &[Quat::IDENTITY; crate::body::JOINTS]))
+            .collect();
         Tensor::from_vec(data, (1, roots.len(), FEATURES), &Device::Cpu).unwrap()
     }
 
@@ -126,11 +164,21 @@ mod tests {
     #[test]
     fn the_feet_are_where_forward_kinematics_puts_them() {
         let root = Vec3::new(0.3, 0.9, -1.0);
-        let feet = loss(1).feet(&frames(&[root])).unwrap().flatten_all().unwrap().to_vec1::<f32>().unwrap();
+        let feet = loss(1)
+            .feet(&frames(&[root]))
+            .unwrap()
+            .flatten_all()
+            .unwrap()
+            .to_vec1::<f32>()
+            .unwrap();
         let p = Skeleton::get().fk(root, &[Quat::IDENTITY; crate::body::JOINTS]).positions;
         for (i, &j) in FOOT_JOINTS.iter().enumerate() {
             let got = Vec3::from_slice(&feet[3 * i..3 * i + 3]);
-            assert!(got.distance(p[j as usize]) < 1e-5, "joint {j}: {got} against {}", p[j as usize]);
+            assert!(
+                got.distance(p[j as usize]) < 1e-5,
+                "joint {j}: {got} against {}",
+                p[j as usize]
+            );
         }
     }
 
@@ -161,7 +209,12 @@ mod tests {
         assert_eq!(same.contact.to_scalar::<f32>().unwrap(), 0.0);
         // The prediction glides 5 cm on the infilled frames and is far off on the given ones,
         // which the given frames replace.
-        let off = frames(&[Vec3::new(3.0, 0.9, 0.0), Vec3::new(0.0, 0.9, 0.05), Vec3::new(0.0, 0.9, 0.10), Vec3::new(3.0, 0.9, 0.0)]);
+        let off = frames(&[
+            Vec3::new(3.0, 0.9, 0.0),
+            Vec3::new(0.0, 0.9, 0.05),
+            Vec3::new(0.0, 0.9, 0.10),
+            Vec3::new(3.0, 0.9, 0.0),
+        ]);
         let t = l.masked_terms(&off, &still, &mask).unwrap();
         // Steps 0→1, 1→2, 2→3 of 0.05, 0.05, 0.10 m for each of the 4 joints, over 12 + 1.
         let contact = t.contact.to_scalar::<f32>().unwrap();

@@ -5,12 +5,12 @@
 
 use super::common::Rng;
 use crate::body::Skeleton;
-use crate::data::poses::{PoseSet, POSE_FEATURES, POSE_JOINTS};
+use crate::data::poses::{POSE_FEATURES, POSE_JOINTS, PoseSet};
 use crate::nets::adam::Adam;
 use crate::nets::fk::Fk;
 use crate::nets::prior::{PosePrior, PriorConfig};
 use crate::nets::rotation::matrices_from_6d;
-use candle_core::{DType, Device, Result, Tensor, D};
+use candle_core::{D, DType, Device, Result, Tensor};
 use candle_nn::VarMap;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -95,12 +95,28 @@ impl Trainer {
     pub fn new(opts: &Options, set: &PoseSet) -> Result<Trainer> {
         let device = Device::Cpu;
         let mut varmap = VarMap::new();
-        let net = PosePrior::new(opts.config, crate::nets::seeded::var_builder(&varmap, opts.seed, &device))?;
+        let net = PosePrior::new(
+            opts.config,
+            crate::nets::seeded::var_builder(&varmap, opts.seed, &device),
+        )?;
         let mut adam = super::common::adam_for(&varmap, opts.lr)?;
-        let mut state = State { step: 0, config: opts.config, lr: opts.lr, batch: opts.batch, train_loss: f32::NAN, validation: None, kl_weight: opts.kl_weight };
+        let mut state = State {
+            step: 0,
+            config: opts.config,
+            lr: opts.lr,
+            batch: opts.batch,
+            train_loss: f32::NAN,
+            validation: None,
+            kl_weight: opts.kl_weight,
+        };
         if let Some(saved) = super::common::saved_state::<State>(&opts.dir)? {
             if saved.config != opts.config || saved.kl_weight != opts.kl_weight {
-                return Err(candle_core::Error::Msg(format!("{} holds a run with another config ({:?}, KL weight {}); use another --out", opts.dir.display(), saved.config, saved.kl_weight)));
+                return Err(candle_core::Error::Msg(format!(
+                    "{} holds a run with another config ({:?}, KL weight {}); use another --out",
+                    opts.dir.display(),
+                    saved.config,
+                    saved.kl_weight
+                )));
             }
             super::common::load_weights(&opts.dir, &mut varmap, &mut adam, saved.step)?;
             state = State { lr: opts.lr, batch: opts.batch, ..saved };
@@ -108,7 +124,16 @@ impl Trainer {
         adam.lr = opts.lr;
         let rng = Rng::at_step(opts.seed, state.step);
         let train = (0..set.len()).filter(|&i| !set.is_validation(i)).collect();
-        Ok(Trainer { net, varmap, adam, state, fk: Fk::new(Skeleton::get(), &device)?, rng, device, train })
+        Ok(Trainer {
+            net,
+            varmap,
+            adam,
+            state,
+            fk: Fk::new(Skeleton::get(), &device)?,
+            rng,
+            device,
+            train,
+        })
     }
 
     fn gaussians(&mut self, n: usize) -> Vec<f32> {
@@ -120,7 +145,11 @@ impl Trainer {
         let b = poses.dim(0)?;
         let (mu, logvar) = self.net.encode(poses)?;
         let z = if sample {
-            let eps = Tensor::from_vec(self.gaussians(b * self.state.config.latent), (b, self.state.config.latent), &self.device)?;
+            let eps = Tensor::from_vec(
+                self.gaussians(b * self.state.config.latent),
+                (b, self.state.config.latent),
+                &self.device,
+            )?;
             (&mu + (logvar.clone() * 0.5)?.exp()?.mul(&eps)?)?
         } else {
             mu.clone()
@@ -133,8 +162,16 @@ impl Trainer {
         let p_true = self.fk.positions(&eye, &origin, &truth)?;
         let rotation = ((&rec - &truth)?.sqr()?.sum_all()? / b as f64)?;
         let position = ((&p_rec - &p_true)?.sqr()?.sum_all()? / b as f64)?;
-        let kl = ((((logvar.exp()? + mu.sqr()?)? - &logvar)? - 1.0)?.sum_all()? * (0.5 / b as f64))?;
-        Ok(Terms { rotation, position, kl, positions: (p_rec, p_true), rotations: (rec, truth), kl_weight: self.state.kl_weight })
+        let kl =
+            ((((logvar.exp()? + mu.sqr()?)? - &logvar)? - 1.0)?.sum_all()? * (0.5 / b as f64))?;
+        Ok(Terms {
+            rotation,
+            position,
+            kl,
+            positions: (p_rec, p_true),
+            rotations: (rec, truth),
+            kl_weight: self.state.kl_weight,
+        })
     }
 
     fn batch(&mut self, set: &PoseSet, n: usize) -> Result<Tensor> {
@@ -186,7 +223,12 @@ impl Trainer {
             n += chunk.len();
         }
         let n = n.max(1) as f32;
-        let v = Validation { loss: loss / n, joint_error_cm: 100.0 * joint / n, rotation_error_deg: angle / n, kl: kl / n };
+        let v = Validation {
+            loss: loss / n,
+            joint_error_cm: 100.0 * joint / n,
+            rotation_error_deg: angle / n,
+            kl: kl / n,
+        };
         self.state.validation = Some(v);
         Ok(v)
     }

@@ -18,12 +18,12 @@
 //! **Sitting is scarce** (six CMU clips, ≈27 s of 94 min), so windows are drawn with the sit
 //! clips weighted 20×, every other clip that is not walking 3×, walking 1×.
 
-use super::common::{save_checkpoint, Rng};
+use super::common::{Rng, save_checkpoint};
 use super::feet::FootLoss;
-use crate::data::dataset::{is_sitting, Dataset};
-use crate::motion::canonical::Canonical;
-use crate::motion::features::{decode, decode_frame, encode, FEATURES};
+use crate::data::dataset::{Dataset, is_sitting};
 use crate::motion::Motion;
+use crate::motion::canonical::Canonical;
+use crate::motion::features::{FEATURES, decode, decode_frame, encode};
 use crate::nets::adam::Adam;
 use crate::nets::transnet::{TransNet, TransNetConfig};
 use candle_core::{Device, Result, Tensor};
@@ -116,24 +116,52 @@ impl Trainer {
     pub fn new(opts: &Options, ds: &Dataset) -> Result<Trainer> {
         let device = Device::Cpu;
         let mut varmap = VarMap::new();
-        let net = TransNet::new(opts.config, crate::nets::seeded::var_builder(&varmap, opts.seed, &device))?;
+        let net = TransNet::new(
+            opts.config,
+            crate::nets::seeded::var_builder(&varmap, opts.seed, &device),
+        )?;
         let mut adam = super::common::adam_for(&varmap, opts.lr)?;
-        let mut state = State { step: 0, config: opts.config, lr: opts.lr, batch: opts.batch, curriculum: opts.curriculum, velocity_weight: opts.velocity_weight, foot_weight: opts.foot_weight, contact_weight: opts.contact_weight, train_loss: f32::NAN, validation: None };
+        let mut state = State {
+            step: 0,
+            config: opts.config,
+            lr: opts.lr,
+            batch: opts.batch,
+            curriculum: opts.curriculum,
+            velocity_weight: opts.velocity_weight,
+            foot_weight: opts.foot_weight,
+            contact_weight: opts.contact_weight,
+            train_loss: f32::NAN,
+            validation: None,
+        };
         let mut stats = None;
         if let Some(saved) = super::common::saved_state::<State>(&opts.dir)? {
             if saved.config != opts.config {
-                return Err(candle_core::Error::Msg(format!("{} holds a run with another config ({:?}); use another --out", opts.dir.display(), saved.config)));
+                return Err(candle_core::Error::Msg(format!(
+                    "{} holds a run with another config ({:?}); use another --out",
+                    opts.dir.display(),
+                    saved.config
+                )));
             }
             super::common::load_weights(&opts.dir, &mut varmap, &mut adam, saved.step)?;
-            stats = Some(candle_core::safetensors::load(opts.dir.join("stats.safetensors"), &device)?);
-            state = State { lr: opts.lr, batch: opts.batch, curriculum: opts.curriculum, velocity_weight: opts.velocity_weight, foot_weight: opts.foot_weight, contact_weight: opts.contact_weight, ..saved };
+            stats =
+                Some(candle_core::safetensors::load(opts.dir.join("stats.safetensors"), &device)?);
+            state = State {
+                lr: opts.lr,
+                batch: opts.batch,
+                curriculum: opts.curriculum,
+                velocity_weight: opts.velocity_weight,
+                foot_weight: opts.foot_weight,
+                contact_weight: opts.contact_weight,
+                ..saved
+            };
         }
         adam.lr = opts.lr;
         let m = opts.config.frames;
         let mut windows = Vec::new();
         let mut total = 0.0;
         for c in (0..ds.clips()).filter(|&c| !ds.validation[c] && ds.clip(c).len() >= m) {
-            total += clip_weight(ds.names.get(c).map(String::as_str).unwrap_or("")) * (ds.clip(c).len() - m + 1) as f64;
+            total += clip_weight(ds.names.get(c).map(String::as_str).unwrap_or(""))
+                * (ds.clip(c).len() - m + 1) as f64;
             windows.push((c, total));
         }
         let mut t = Trainer {
@@ -212,14 +240,19 @@ impl Trainer {
     /// `[1, M, 1]`: 1 on the `n` frames just before the anchor.
     fn mask(&self, n: usize) -> Result<Tensor> {
         let m = self.state.config.frames;
-        let v: Vec<f32> = (0..m).map(|i| if i + 1 < m && i + 1 + n >= m { 1.0 } else { 0.0 }).collect();
+        let v: Vec<f32> =
+            (0..m).map(|i| if i + 1 < m && i + 1 + n >= m { 1.0 } else { 0.0 }).collect();
         Tensor::from_vec(v, (1, m, 1), &self.device)
     }
 
     /// Weighted L2 on the masked frames.
     fn masked_loss(&self, prediction: &Tensor, target: &Tensor, mask: &Tensor) -> Result<Tensor> {
-        let per = (prediction - target)?.sqr()?.broadcast_mul(&self.weights)?.broadcast_mul(mask)?;
-        let count = (mask.sum_all()?.to_scalar::<f32>()? as f64 * prediction.dim(0)? as f64 * FEATURES as f64).max(1.0);
+        let per =
+            (prediction - target)?.sqr()?.broadcast_mul(&self.weights)?.broadcast_mul(mask)?;
+        let count = (mask.sum_all()?.to_scalar::<f32>()? as f64
+            * prediction.dim(0)? as f64
+            * FEATURES as f64)
+            .max(1.0);
         per.sum_all()? / count
     }
 
@@ -230,7 +263,10 @@ impl Trainer {
         let step = (error.narrow(1, 1, m - 1)? - error.narrow(1, 0, m - 1)?)?;
         let per = step.sqr()?.broadcast_mul(&self.weights)?;
         // Each masked run of n frames has n + 1 differences.
-        let count = ((mask.sum_all()?.to_scalar::<f32>()? + 1.0) as f64 * prediction.dim(0)? as f64 * FEATURES as f64).max(1.0);
+        let count = ((mask.sum_all()?.to_scalar::<f32>()? + 1.0) as f64
+            * prediction.dim(0)? as f64
+            * FEATURES as f64)
+            .max(1.0);
         per.sum_all()? / count
     }
 
@@ -238,20 +274,29 @@ impl Trainer {
         let (m, b) = (self.state.config.frames, self.state.batch);
         let mut data = Vec::with_capacity(b * m * FEATURES);
         for _ in 0..b {
-            let (c, s) = self.draw(ds).ok_or_else(|| candle_core::Error::Msg(format!("no training clip has {m} frames")))?;
+            let (c, s) = self.draw(ds).ok_or_else(|| {
+                candle_core::Error::Msg(format!("no training clip has {m} frames"))
+            })?;
             let w = self.canonical_window(ds, c, s);
             self.push_normalized(&w, &mut data);
         }
         let target = Tensor::from_vec(data, (b, m, FEATURES), &self.device)?;
         let mut input = target.clone();
         if self.input_noise > 0.0 {
-            let noise: Vec<f32> = (0..b * m * FEATURES).map(|_| self.rng.normal() * self.input_noise).collect();
+            let noise: Vec<f32> =
+                (0..b * m * FEATURES).map(|_| self.rng.normal() * self.input_noise).collect();
             input = (input + Tensor::from_vec(noise, (b, m, FEATURES), &self.device)?)?;
         }
         let mask = self.mask(self.masked_at(self.state.step))?;
         let prediction = self.net.forward(&input, &mask.repeat((b, 1, 1))?)?;
         let poses = self.masked_loss(&prediction, &target, &mask)?;
-        let mut loss = if self.state.velocity_weight > 0.0 { (&poses + (self.velocity_loss(&prediction, &target, &mask)? * self.state.velocity_weight as f64)?)? } else { poses.clone() };
+        let mut loss = if self.state.velocity_weight > 0.0 {
+            (&poses
+                + (self.velocity_loss(&prediction, &target, &mask)?
+                    * self.state.velocity_weight as f64)?)?
+        } else {
+            poses.clone()
+        };
         let (fw, cw) = (self.state.foot_weight, self.state.contact_weight);
         if fw > 0.0 || cw > 0.0 {
             let t = self.foot_loss().masked_terms(&prediction, &target, &mask)?;
@@ -291,18 +336,27 @@ impl Trainer {
             let target = Tensor::from_vec(data, (b, m, FEATURES), &self.device)?;
             let pred = self.net.forward(&target, &mask.repeat((b, 1, 1))?)?;
             net += self.masked_loss(&pred, &target, &mask)?.to_scalar::<f32>()? * b as f32;
-            slide += self.foot_loss().masked_terms(&pred, &target, &mask)?.contact.to_scalar::<f32>()? as f64 * b as f64;
+            slide +=
+                self.foot_loss().masked_terms(&pred, &target, &mask)?.contact.to_scalar::<f32>()?
+                    as f64
+                    * b as f64;
             // Linear interpolation from the last seed frame to the anchor.
             let first = target.narrow(1, c.seed - 1, 1)?;
             let last = target.narrow(1, m - 1, 1)?;
-            let t: Vec<f32> = (0..m).map(|i| ((i as f32 - (c.seed - 1) as f32) / (m - c.seed) as f32).clamp(0.0, 1.0)).collect();
+            let t: Vec<f32> = (0..m)
+                .map(|i| ((i as f32 - (c.seed - 1) as f32) / (m - c.seed) as f32).clamp(0.0, 1.0))
+                .collect();
             let t = Tensor::from_vec(t, (1, m, 1), &self.device)?;
             let interp = (first.broadcast_mul(&(1.0 - &t)?)? + last.broadcast_mul(&t)?)?;
             lin += self.masked_loss(&interp, &target, &mask)?.to_scalar::<f32>()? * b as f32;
             n += b;
         }
         let n = n.max(1) as f32;
-        let v = Validation { loss: net / n, interpolation_loss: lin / n, planted_slide_cm: Some(((slide / n as f64).sqrt() * 100.0) as f32) };
+        let v = Validation {
+            loss: net / n,
+            interpolation_loss: lin / n,
+            planted_slide_cm: Some(((slide / n as f64).sqrt() * 100.0) as f32),
+        };
         self.state.validation = Some(v);
         Ok(v)
     }

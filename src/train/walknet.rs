@@ -9,13 +9,13 @@
 //! The input half also gets a little Gaussian noise, so that the network learns to pull its
 //! own slightly-off frames back onto the data rather than compound them.
 
+use super::feet::FootLoss;
 use crate::data::dataset::Dataset;
-use crate::motion::canonical::Canonical;
-use crate::motion::features::{decode, decode_frame, encode, encode_frame, FEATURES};
 use crate::motion::Motion;
+use crate::motion::canonical::Canonical;
+use crate::motion::features::{FEATURES, decode, decode_frame, encode, encode_frame};
 use crate::nets::adam::Adam;
 use crate::nets::walknet::{WalkNet, WalkNetConfig};
-use super::feet::FootLoss;
 use candle_core::{Device, Result, Tensor};
 use candle_nn::VarMap;
 use serde::{Deserialize, Serialize};
@@ -149,7 +149,11 @@ pub fn loss_weights(frames: usize, device: &Device) -> Result<Tensor> {
         w.extend(feature.iter().map(|f| f * frame));
     }
     let mean = w.iter().sum::<f32>() / w.len() as f32;
-    Tensor::from_vec(w.into_iter().map(|x| x / mean).collect::<Vec<_>>(), (frames, FEATURES), device)
+    Tensor::from_vec(
+        w.into_iter().map(|x| x / mean).collect::<Vec<_>>(),
+        (frames, FEATURES),
+        device,
+    )
 }
 
 impl Trainer {
@@ -157,17 +161,47 @@ impl Trainer {
     pub fn new(opts: &Options, ds: &Dataset) -> Result<Trainer> {
         let device = Device::Cpu;
         let mut varmap = VarMap::new();
-        let net = WalkNet::new(opts.config, crate::nets::seeded::var_builder(&varmap, opts.seed, &device))?;
+        let net = WalkNet::new(
+            opts.config,
+            crate::nets::seeded::var_builder(&varmap, opts.seed, &device),
+        )?;
         let mut adam = super::common::adam_for(&varmap, opts.lr)?;
-        let mut state = State { step: 0, config: opts.config, lr: opts.lr, batch: opts.batch, train_loss: f32::NAN, val_loss: None, best_val_loss: None, goals: "goal-ahead".into(), loss: "weighted".into(), rollout: opts.rollout, val_rollout_loss: None, foot_weight: opts.foot_weight, contact_weight: opts.contact_weight, val_planted_slide_cm: None };
+        let mut state = State {
+            step: 0,
+            config: opts.config,
+            lr: opts.lr,
+            batch: opts.batch,
+            train_loss: f32::NAN,
+            val_loss: None,
+            best_val_loss: None,
+            goals: "goal-ahead".into(),
+            loss: "weighted".into(),
+            rollout: opts.rollout,
+            val_rollout_loss: None,
+            foot_weight: opts.foot_weight,
+            contact_weight: opts.contact_weight,
+            val_planted_slide_cm: None,
+        };
         let mut stats = None;
         if let Some(saved) = super::common::saved_state::<State>(&opts.dir)? {
             if saved.config != opts.config {
-                return Err(candle_core::Error::Msg(format!("{} holds a run with another config ({:?}); use another --out", opts.dir.display(), saved.config)));
+                return Err(candle_core::Error::Msg(format!(
+                    "{} holds a run with another config ({:?}); use another --out",
+                    opts.dir.display(),
+                    saved.config
+                )));
             }
             super::common::load_weights(&opts.dir, &mut varmap, &mut adam, saved.step)?;
-            stats = Some(candle_core::safetensors::load(opts.dir.join("stats.safetensors"), &device)?);
-            state = State { lr: opts.lr, batch: opts.batch, rollout: opts.rollout, foot_weight: opts.foot_weight, contact_weight: opts.contact_weight, ..saved };
+            stats =
+                Some(candle_core::safetensors::load(opts.dir.join("stats.safetensors"), &device)?);
+            state = State {
+                lr: opts.lr,
+                batch: opts.batch,
+                rollout: opts.rollout,
+                foot_weight: opts.foot_weight,
+                contact_weight: opts.contact_weight,
+                ..saved
+            };
             if state.goals != "goal-ahead" || state.loss != "weighted" {
                 // Validation changes meaning with the goals and the loss; the old best is
                 // not comparable.
@@ -178,7 +212,19 @@ impl Trainer {
         }
         adam.lr = opts.lr;
         let rng = opts.seed.max(1) ^ (state.step.wrapping_mul(0x9E37_79B9_7F4A_7C15)).max(1);
-        let mut t = Trainer { net, varmap, adam, rng, state, device: device.clone(), input_noise: opts.input_noise, mean: vec![0.0; FEATURES], std: vec![1.0; FEATURES], weights: loss_weights(opts.config.frames, &device)?, feet: None };
+        let mut t = Trainer {
+            net,
+            varmap,
+            adam,
+            rng,
+            state,
+            device: device.clone(),
+            input_noise: opts.input_noise,
+            mean: vec![0.0; FEATURES],
+            std: vec![1.0; FEATURES],
+            weights: loss_weights(opts.config.frames, &device)?,
+            feet: None,
+        };
         match stats {
             Some(s) => {
                 t.mean = s["mean"].to_vec1()?;
@@ -196,7 +242,8 @@ impl Trainer {
     fn measure_statistics(&mut self, ds: &Dataset) {
         let saved = self.rng;
         let k = self.state.config.frames;
-        let train: Vec<usize> = (0..ds.clips()).filter(|&c| !ds.validation[c] && ds.clip(c).len() > 2 * k).collect();
+        let train: Vec<usize> =
+            (0..ds.clips()).filter(|&c| !ds.validation[c] && ds.clip(c).len() > 2 * k).collect();
         if train.is_empty() {
             return;
         }
@@ -214,7 +261,14 @@ impl Trainer {
 
     /// The normalized `len` frames from `start`, canonicalized so that frame `goal` of the
     /// clip stands at the origin facing +Z.
-    fn window(&self, ds: &Dataset, clip: usize, (start, len): (usize, usize), goal: usize, out: &mut Vec<f32>) {
+    fn window(
+        &self,
+        ds: &Dataset,
+        clip: usize,
+        (start, len): (usize, usize),
+        goal: usize,
+        out: &mut Vec<f32>,
+    ) {
         for f in self.canonical_window(ds, clip, start, len, goal) {
             self.normalize_into(&f, out);
         }
@@ -224,7 +278,14 @@ impl Trainer {
         out.extend((0..FEATURES).map(|k| (f[k] - self.mean[k]) / self.std[k]));
     }
 
-    fn canonical_window(&self, ds: &Dataset, clip: usize, start: usize, len: usize, goal: usize) -> Vec<[f32; FEATURES]> {
+    fn canonical_window(
+        &self,
+        ds: &Dataset,
+        clip: usize,
+        start: usize,
+        len: usize,
+        goal: usize,
+    ) -> Vec<[f32; FEATURES]> {
         let frames = ds.clip(clip);
         let motion = decode(&frames[start..start + len], 30.0);
         let (root, rot) = decode_frame(&frames[goal]);
@@ -236,7 +297,8 @@ impl Trainer {
     /// [`GOAL_AHEAD`] past the input half, clipped to the clip's last frame.
     fn goal_for(&mut self, start: usize, len: usize) -> usize {
         let input_end = start + self.state.config.frames - 1;
-        let ahead = GOAL_AHEAD.0 + (next(&mut self.rng) % (GOAL_AHEAD.1 - GOAL_AHEAD.0 + 1) as u64) as usize;
+        let ahead = GOAL_AHEAD.0
+            + (next(&mut self.rng) % (GOAL_AHEAD.1 - GOAL_AHEAD.0 + 1) as u64) as usize;
         (input_end + ahead).min(len - 1)
     }
 
@@ -249,15 +311,26 @@ impl Trainer {
 
     /// A batch of random training windows: (input, target), each `[batch, K, 219]`, the
     /// input after `rollout` frames of the network's own (see [`Trainer::step`]).
-    pub fn batch(&mut self, ds: &Dataset, batch: usize, rollout: usize) -> Result<(Tensor, Tensor)> {
+    pub fn batch(
+        &mut self,
+        ds: &Dataset,
+        batch: usize,
+        rollout: usize,
+    ) -> Result<(Tensor, Tensor)> {
         let b = self.batch_with_reference(ds, batch, rollout)?;
         Ok((b.input, b.target))
     }
 
-    fn batch_with_reference(&mut self, ds: &Dataset, batch: usize, rollout: usize) -> Result<Batch> {
+    fn batch_with_reference(
+        &mut self,
+        ds: &Dataset,
+        batch: usize,
+        rollout: usize,
+    ) -> Result<Batch> {
         let k = self.state.config.frames;
         let len = 2 * k + rollout;
-        let train: Vec<usize> = (0..ds.clips()).filter(|&c| !ds.validation[c] && ds.clip(c).len() > len).collect();
+        let train: Vec<usize> =
+            (0..ds.clips()).filter(|&c| !ds.validation[c] && ds.clip(c).len() > len).collect();
         let total: usize = train.iter().map(|&c| ds.clip(c).len() - len).sum();
         let mut data = Vec::with_capacity(batch * len * FEATURES);
         for _ in 0..batch {
@@ -277,13 +350,15 @@ impl Trainer {
         let clean = t.narrow(1, 0, k)?;
         let mut input = clean.clone();
         if self.input_noise > 0.0 {
-            let noise: Vec<f32> = (0..batch * k * FEATURES).map(|_| self.gaussian() * self.input_noise).collect();
+            let noise: Vec<f32> =
+                (0..batch * k * FEATURES).map(|_| self.gaussian() * self.input_noise).collect();
             input = (input + Tensor::from_vec(noise, (batch, k, FEATURES), &self.device)?)?;
         }
         let input = self.roll_out(&input, rollout)?;
         // The frame the first prediction follows on screen: the network's own after a
         // rollout, else the data's (the noise only asks the network to pull back to it).
-        let reference = if rollout > 0 { input.narrow(1, k - 1, 1)? } else { clean.narrow(1, k - 1, 1)? };
+        let reference =
+            if rollout > 0 { input.narrow(1, k - 1, 1)? } else { clean.narrow(1, k - 1, 1)? };
         Ok(Batch { input, reference, target: t.narrow(1, k + rollout, k)? })
     }
 
@@ -294,10 +369,12 @@ impl Trainer {
         let k = self.state.config.frames;
         let mut x = input.clone();
         for _ in 0..frames {
-            let first = self.net.forward(&x)?.detach().narrow(1, 0, 1)?.squeeze(1)?.to_vec2::<f32>()?;
+            let first =
+                self.net.forward(&x)?.detach().narrow(1, 0, 1)?.squeeze(1)?.to_vec2::<f32>()?;
             let mut data = Vec::with_capacity(first.len() * FEATURES);
             for row in &first {
-                let f: Vec<f32> = (0..FEATURES).map(|j| row[j] * self.std[j] + self.mean[j]).collect();
+                let f: Vec<f32> =
+                    (0..FEATURES).map(|j| row[j] * self.std[j] + self.mean[j]).collect();
                 let (root, rot) = decode_frame(&f);
                 self.normalize_into(&encode_frame(root, &rot), &mut data);
             }
@@ -339,7 +416,11 @@ impl Trainer {
     /// them: teacher forcing alone never shows the network its own slightly-off frames, and
     /// at run time their errors compound over a long walk.
     pub fn step(&mut self, ds: &Dataset) -> Result<(f32, usize)> {
-        let r = if self.state.rollout == 0 { 0 } else { (next(&mut self.rng) % (self.state.rollout as u64 + 1)) as usize };
+        let r = if self.state.rollout == 0 {
+            0
+        } else {
+            (next(&mut self.rng) % (self.state.rollout as u64 + 1)) as usize
+        };
         let b = self.batch_with_reference(ds, self.state.batch, r)?;
         let loss = self.total_loss(&b)?;
         let touched = self.adam.backward_step(&loss)?;
@@ -401,7 +482,11 @@ impl Trainer {
             let n = ds.clip(c).len();
             let mut s = 0;
             while s + len <= n {
-                windows.push((c, s, (s + rollout + k - 1 + (GOAL_AHEAD.0 + GOAL_AHEAD.1) / 2).min(n - 1)));
+                windows.push((
+                    c,
+                    s,
+                    (s + rollout + k - 1 + (GOAL_AHEAD.0 + GOAL_AHEAD.1) / 2).min(n - 1),
+                ));
                 s += k;
             }
         }
@@ -432,6 +517,12 @@ impl Trainer {
     /// Weights, normalization statistics, Adam moments and state (see
     /// [`super::common::save_checkpoint`]).
     pub fn checkpoint(&self, dir: &Path) -> Result<()> {
-        super::common::save_checkpoint(dir, &self.varmap, &self.adam, Some((&self.mean, &self.std)), &self.state)
+        super::common::save_checkpoint(
+            dir,
+            &self.varmap,
+            &self.adam,
+            Some((&self.mean, &self.std)),
+            &self.state,
+        )
     }
 }

@@ -5,13 +5,18 @@
 pub mod obstacles;
 
 use choreo::lang::{self, Diagnostic, Output};
-use choreo::plan::{Act, Plan, Step, Walk};
 #[allow(unused_imports)]
 pub use choreo::plan::Plan as PlanT;
+use choreo::plan::{Act, Plan, Step, Walk};
 use choreo::scene::Scene;
 
 pub fn compile(script: &str) -> Output {
-    anchored(lang::compile_source("test.choreo", script.to_string(), None, &lang::Options::default()))
+    anchored(lang::compile_source(
+        "test.choreo",
+        script.to_string(),
+        None,
+        &lang::Options::default(),
+    ))
 }
 
 pub fn compile_at(path: &std::path::Path) -> Output {
@@ -20,15 +25,21 @@ pub fn compile_at(path: &std::path::Path) -> Output {
 
 /// `out` with its anchor poses solved by the shipped prior, as `choreo check` does.
 pub fn anchored(mut out: Output) -> Output {
-    choreo::anchors::solve(&mut out, choreo::ik::AnchorSolver::shipped().expect("the shipped prior loads"));
+    choreo::anchors::solve(
+        &mut out,
+        choreo::ik::AnchorSolver::shipped().expect("the shipped prior loads"),
+    );
     out
 }
 
 /// Compile and insist on a plan, printing the diagnostics if there is none.
 pub fn compile_plan(script: &str) -> (Plan, Scene) {
     let out = compile(script);
-    let rendered: Vec<String> = out.diagnostics.iter().map(|d| d.render(&out.sources, false)).collect();
-    let plan = out.plan.unwrap_or_else(|| panic!("expected a plan for:\n{script}\ngot:\n{}", rendered.join("\n")));
+    let rendered: Vec<String> =
+        out.diagnostics.iter().map(|d| d.render(&out.sources, false)).collect();
+    let plan = out
+        .plan
+        .unwrap_or_else(|| panic!("expected a plan for:\n{script}\ngot:\n{}", rendered.join("\n")));
     (plan, out.scene.unwrap())
 }
 
@@ -40,9 +51,15 @@ pub fn errors(out: &Output) -> Vec<&Diagnostic> {
 pub fn single_error(script: &str) -> (Diagnostic, String) {
     let out = compile(script);
     let errs = errors(&out);
-    assert_eq!(errs.len(), 1, "expected one error for:\n{script}\ngot: {:#?}", out.diagnostics.iter().map(|d| d.render(&out.sources, false)).collect::<Vec<_>>());
+    assert_eq!(
+        errs.len(),
+        1,
+        "expected one error for:\n{script}\ngot: {:#?}",
+        out.diagnostics.iter().map(|d| d.render(&out.sources, false)).collect::<Vec<_>>()
+    );
     let d = errs[0].clone();
-    let text = d.primary.as_ref().map(|l| out.sources.slice(l.span).to_string()).unwrap_or_default();
+    let text =
+        d.primary.as_ref().map(|l| out.sources.slice(l.span).to_string()).unwrap_or_default();
     assert!(out.plan.is_none(), "an error must not come with a plan");
     (d, text)
 }

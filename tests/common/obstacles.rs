@@ -10,7 +10,9 @@ use std::path::Path;
 /// The walking grid of a 12 × 12 m floor with one block on it, `height` tall, over the
 /// quadrilateral `base` (on the floor, corners in order).
 pub fn floor_with_block(base: [Vec3; 4], height: f32) -> Grid {
-    let mut obj = String::from("o floor\nv -6 0 -6\nv 6 0 -6\nv 6 0 6\nv -6 0 6\nf 1 3 2\nf 1 4 3\no block\n");
+    let mut obj = String::from(
+        "o floor\nv -6 0 -6\nv 6 0 -6\nv 6 0 6\nv -6 0 6\nf 1 3 2\nf 1 4 3\no block\n",
+    );
     for y in [0.0, height] {
         for v in base {
             obj += &format!("v {} {} {}\n", v.x, y, v.z);
@@ -23,7 +25,8 @@ pub fn floor_with_block(base: [Vec3; 4], height: f32) -> Grid {
 
 /// Four seconds of real walking (the Bandai fixture), ending at z = 4 facing +Z.
 pub fn four_seconds_of_walking() -> Motion {
-    let clip = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/mocap/bandai/dataset-2_walk_normal_013.bvh.gz");
+    let clip = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/fixtures/mocap/bandai/dataset-2_walk_normal_013.bvh.gz");
     let m = choreo::data::load_motion(&clip, false).unwrap().motion;
     let n = m.len().min(120);
     let m = Motion { fps: m.fps, root: m.root[..n].to_vec(), rotations: m.rotations[..n].to_vec() };

@@ -20,12 +20,24 @@ impl ObjWriter {
         let mut n = 0;
         for line in obj.lines() {
             if let Some(rest) = line.strip_prefix("v ") {
-                let c: Vec<f32> = rest.split_whitespace().take(3).map(|x| x.parse().unwrap()).collect();
+                let c: Vec<f32> =
+                    rest.split_whitespace().take(3).map(|x| x.parse().unwrap()).collect();
                 let (x, z) = if turn { (c[2], -c[0]) } else { (c[0], c[2]) };
-                self.text.push_str(&format!("v {} {} {}\n", x + offset.x, c[1] + offset.y, z + offset.z));
+                self.text.push_str(&format!(
+                    "v {} {} {}\n",
+                    x + offset.x,
+                    c[1] + offset.y,
+                    z + offset.z
+                ));
                 n += 1;
             } else if let Some(rest) = line.strip_prefix("f ") {
-                let idx: Vec<String> = rest.split_whitespace().map(|t| (t.split('/').next().unwrap().parse::<usize>().unwrap() + self.base).to_string()).collect();
+                let idx: Vec<String> = rest
+                    .split_whitespace()
+                    .map(|t| {
+                        (t.split('/').next().unwrap().parse::<usize>().unwrap() + self.base)
+                            .to_string()
+                    })
+                    .collect();
                 self.text.push_str(&format!("f {}\n", idx.join(" ")));
             }
         }
@@ -35,7 +47,16 @@ impl ObjWriter {
     /// A box wall from (x0, z0) to (x1, z1), 1.4 kit units high.
     pub fn wall(&mut self, name: &str, x0: f32, z0: f32, x1: f32, z1: f32) {
         let mut t = String::new();
-        for (x, y, z) in [(x0, 0.0, z0), (x1, 0.0, z0), (x1, 0.0, z1), (x0, 0.0, z1), (x0, 1.4, z0), (x1, 1.4, z0), (x1, 1.4, z1), (x0, 1.4, z1)] {
+        for (x, y, z) in [
+            (x0, 0.0, z0),
+            (x1, 0.0, z0),
+            (x1, 0.0, z1),
+            (x0, 0.0, z1),
+            (x0, 1.4, z0),
+            (x1, 1.4, z0),
+            (x1, 1.4, z1),
+            (x0, 1.4, z1),
+        ] {
             t.push_str(&format!("v {x} {y} {z}\n"));
         }
         for f in ["1 2 3 4", "5 8 7 6", "1 5 6 2", "2 6 7 3", "3 7 8 4", "4 8 5 1"] {
@@ -47,7 +68,12 @@ impl ObjWriter {
     /// A floor and four walls around [−w/2, w/2] × [−d/2, d/2].
     pub fn walled_floor(&mut self, w: f32, d: f32) {
         let (x, z) = (w / 2.0, d / 2.0);
-        self.add("Floor_01", &format!("v {} 0 {}\nv {x} 0 {}\nv {x} 0 {z}\nv {} 0 {z}\nf 1 4 3 2\n", -x, -z, -z, -x), Vec3::ZERO, false);
+        self.add(
+            "Floor_01",
+            &format!("v {} 0 {}\nv {x} 0 {}\nv {x} 0 {z}\nv {} 0 {z}\nf 1 4 3 2\n", -x, -z, -z, -x),
+            Vec3::ZERO,
+            false,
+        );
         self.wall("Wall_01", -x - 0.05, -z - 0.05, x + 0.05, -z);
         self.wall("Wall_02", -x - 0.05, z, x + 0.05, z + 0.05);
         self.wall("Wall_03", -x - 0.05, -z, -x, z);
@@ -94,7 +120,14 @@ pub fn large_room(dir: &Path, seed: u64) -> PathBuf {
         rng ^= rng << 17;
         (rng >> 11) as f32 / (1u64 << 53) as f32
     };
-    let pieces = [("Table", "table.obj"), ("Chair", "chair.obj"), ("LoungeSofa", "loungeSofa.obj"), ("BookcaseClosed", "bookcaseClosed.obj"), ("KitchenFridge", "kitchenFridge.obj"), ("Desk", "desk.obj")];
+    let pieces = [
+        ("Table", "table.obj"),
+        ("Chair", "chair.obj"),
+        ("LoungeSofa", "loungeSofa.obj"),
+        ("BookcaseClosed", "bookcaseClosed.obj"),
+        ("KitchenFridge", "kitchenFridge.obj"),
+        ("Desk", "desk.obj"),
+    ];
     let mut o = ObjWriter::default();
     o.walled_floor(10.0, 7.0);
     let mut count = [0usize; 6];
@@ -102,8 +135,17 @@ pub fn large_room(dir: &Path, seed: u64) -> PathBuf {
         for col in 0..5 {
             let k = (uniform() * pieces.len() as f32) as usize % pieces.len();
             count[k] += 1;
-            let centre = Vec3::new(-4.0 + 2.0 * col as f32 + (uniform() - 0.5) * 0.6, 0.0, -2.33 + 2.33 * row as f32 + (uniform() - 0.5) * 0.6);
-            o.add(&format!("{}_{:02}", pieces[k].0, count[k]), &kit(pieces[k].1), centre, uniform() < 0.5);
+            let centre = Vec3::new(
+                -4.0 + 2.0 * col as f32 + (uniform() - 0.5) * 0.6,
+                0.0,
+                -2.33 + 2.33 * row as f32 + (uniform() - 0.5) * 0.6,
+            );
+            o.add(
+                &format!("{}_{:02}", pieces[k].0, count[k]),
+                &kit(pieces[k].1),
+                centre,
+                uniform() < 0.5,
+            );
         }
     }
     o.write(dir, "large_room")

@@ -10,7 +10,10 @@ pub fn python() -> PathBuf {
         return PathBuf::from(p);
     }
     let venv = Path::new(env!("CARGO_MANIFEST_DIR")).join(".venv/bin/python");
-    assert!(venv.exists(), "USD validation needs Python with usd-core: run tools/test.sh (it creates .venv), or set CHOREO_PYTHON");
+    assert!(
+        venv.exists(),
+        "USD validation needs Python with usd-core: run tools/test.sh (it creates .venv), or set CHOREO_PYTHON"
+    );
     venv
 }
 
@@ -23,5 +26,8 @@ pub fn validate(usd: &Path, joints: Option<&Path>) -> (bool, String) {
         cmd.arg("--joints").arg(j);
     }
     let out = cmd.output().expect("python runs");
-    (out.status.success(), format!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr)))
+    (
+        out.status.success(),
+        format!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr)),
+    )
 }

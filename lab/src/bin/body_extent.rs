@@ -4,8 +4,16 @@
 //! heading from one frame to the next: what a cap on the network's sideways jitter would rest on. `cargo run --release -p choreo-lab --bin body_extent`
 //! (needs `../shared/mocap`).
 fn main() {
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/mocap/bandai/dataset-2/data");
-    let mut files: Vec<_> = std::fs::read_dir(&dir).expect("../shared/mocap").filter_map(|e| e.ok()).map(|e| e.path()).filter(|p| p.to_string_lossy().contains("_walk_") && p.to_string_lossy().ends_with(".bvh.gz")).collect();
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../shared/mocap/bandai/dataset-2/data");
+    let mut files: Vec<_> = std::fs::read_dir(&dir)
+        .expect("../shared/mocap")
+        .filter_map(|e| e.ok())
+        .map(|e| e.path())
+        .filter(|p| {
+            p.to_string_lossy().contains("_walk_") && p.to_string_lossy().ends_with(".bvh.gz")
+        })
+        .collect();
     files.sort();
     let skel = choreo::body::Skeleton::get();
     let (mut side, mut back, mut sideways) = (Vec::new(), Vec::new(), Vec::new());
@@ -28,7 +36,13 @@ fn main() {
         v[((v.len() - 1) as f32 * q) as usize]
     };
     for q in [0.5, 0.9, 0.99, 1.0] {
-        println!("{:>4.0}%: farthest joint across the heading {:.3} m, behind the root {:.3} m; pelvis across its heading {:.2} m/s", q * 100.0, pct(&mut side, q), pct(&mut back, q), pct(&mut sideways, q));
+        println!(
+            "{:>4.0}%: farthest joint across the heading {:.3} m, behind the root {:.3} m; pelvis across its heading {:.2} m/s",
+            q * 100.0,
+            pct(&mut side, q),
+            pct(&mut back, q),
+            pct(&mut sideways, q)
+        );
     }
     println!("{} clips, {} frames", files.len(), side.len());
 }

@@ -4,8 +4,16 @@
 //! `cargo run --release -p choreo-lab --bin mocap_skate -- [STYLE_FILTER]` (needs `../shared/mocap`).
 fn main() {
     let filter = std::env::args().nth(1).unwrap_or_else(|| "_walk_".into());
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/mocap/bandai/dataset-2/data");
-    let mut files: Vec<_> = std::fs::read_dir(&dir).expect("../shared/mocap").filter_map(|e| e.ok()).map(|e| e.path()).filter(|p| p.to_string_lossy().ends_with(".bvh.gz") && p.to_string_lossy().contains(&filter)).collect();
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../shared/mocap/bandai/dataset-2/data");
+    let mut files: Vec<_> = std::fs::read_dir(&dir)
+        .expect("../shared/mocap")
+        .filter_map(|e| e.ok())
+        .map(|e| e.path())
+        .filter(|p| {
+            p.to_string_lossy().ends_with(".bvh.gz") && p.to_string_lossy().contains(&filter)
+        })
+        .collect();
     files.sort();
     let mesh = choreo::body::mesh::BodyMesh::get();
     let skel = choreo::body::Skeleton::get();
@@ -18,12 +26,24 @@ fn main() {
         h.sort_by(f32::total_cmp);
         let floor = h[(h.len() - 1) / 20];
         let vertex = choreo::eval::skate::foot_skate(&track, floor);
-        let joint = choreo::eval::skate::joint_skate(&(0..m.len()).map(|i| m.pose(skel, i).positions[11]).collect::<Vec<_>>());
+        let joint = choreo::eval::skate::joint_skate(
+            &(0..m.len()).map(|i| m.pose(skel, i).positions[11]).collect::<Vec<_>>(),
+        );
         let w = m.len() as f32;
         sv += vertex * w;
         sj += joint * w;
         n += w;
-        println!("{:50} {:5} frames  toe vertex {vertex:.2}  toe joint {joint:.2}", f.file_name().unwrap().to_string_lossy(), m.len());
+        println!(
+            "{:50} {:5} frames  toe vertex {vertex:.2}  toe joint {joint:.2}",
+            f.file_name().unwrap().to_string_lossy(),
+            m.len()
+        );
     }
-    println!("\n{} clips, {:.1} min: frame-weighted skate {:.2} (toe vertex) / {:.2} (toe joint) cm/frame", files.len(), n / 30.0 / 60.0, sv / n, sj / n);
+    println!(
+        "\n{} clips, {:.1} min: frame-weighted skate {:.2} (toe vertex) / {:.2} (toe joint) cm/frame",
+        files.len(),
+        n / 30.0 / 60.0,
+        sv / n,
+        sj / n
+    );
 }

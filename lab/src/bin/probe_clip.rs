@@ -7,9 +7,18 @@ fn main() {
     for f in (0..n).step_by((n / 8).max(1)) {
         let p = r.motion.pose(s, f).positions;
         let fwd = r.motion.rotations[f][0] * glam::Vec3::Z;
-        println!("frame {f:4}: pelvis {:.2} head {:.2} ltoe {:.2} rtoe {:.2} lhand {:.2} rhand {:.2} facing ({:.2},{:.2}) lknee_fwd {:.2}",
-            p[0], p[15].y, p[10].y, p[11].y, p[22], p[23], fwd.x, fwd.z,
+        println!(
+            "frame {f:4}: pelvis {:.2} head {:.2} ltoe {:.2} rtoe {:.2} lhand {:.2} rhand {:.2} facing ({:.2},{:.2}) lknee_fwd {:.2}",
+            p[0],
+            p[15].y,
+            p[10].y,
+            p[11].y,
+            p[22],
+            p[23],
+            fwd.x,
+            fwd.z,
             // Knee bends forward: the knee lies in front of the hip–ankle line.
-            ((p[4] - (p[1] + p[7]) * 0.5).dot(fwd)));
+            ((p[4] - (p[1] + p[7]) * 0.5).dot(fwd))
+        );
     }
 }

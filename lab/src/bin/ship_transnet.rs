@@ -10,18 +10,38 @@ fn main() {
     let mut args = std::env::args().skip(1);
     let dir = args.next().expect("checkpoint dir");
     let dir = Path::new(&dir);
-    let metrics: BTreeMap<String, String> = args.next().map(|f| ron::from_str(&std::fs::read_to_string(f).unwrap()).unwrap()).unwrap_or_default();
-    let state: choreo::train::transnet::State = serde_json::from_str(&std::fs::read_to_string(dir.join("state.json")).unwrap()).unwrap();
+    let metrics: BTreeMap<String, String> = args
+        .next()
+        .map(|f| ron::from_str(&std::fs::read_to_string(f).unwrap()).unwrap())
+        .unwrap_or_default();
+    let state: choreo::train::transnet::State =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("state.json")).unwrap()).unwrap();
     let mut t = BTreeMap::new();
     t.insert("steps".into(), state.step.to_string());
     t.insert("batch".into(), state.batch.to_string());
     t.insert("learning rate".into(), format!("{:e}", state.lr));
-    t.insert("curriculum".into(), format!("mask grown from the 4 frames before the anchor to all {} over {} steps", state.config.infilled().len(), state.curriculum));
+    t.insert(
+        "curriculum".into(),
+        format!(
+            "mask grown from the 4 frames before the anchor to all {} over {} steps",
+            state.config.infilled().len(),
+            state.curriculum
+        ),
+    );
     t.insert("loss".into(), format!("weighted L2 on the masked frames' normalized features + {} × the same on their frame-to-frame differences", state.velocity_weight));
-    t.insert("sampling".into(), "sit clips 20×, other clips that are not walking 3×, walking 1×".into());
+    t.insert(
+        "sampling".into(),
+        "sit clips 20×, other clips that are not walking 3×, walking 1×".into(),
+    );
     t.insert("train loss".into(), format!("{:.4}", state.train_loss));
     if let Some(v) = state.validation {
-        t.insert("validation".into(), format!("{:.4} on all infilled frames of held-out windows; linear interpolation {:.4}", v.loss, v.interpolation_loss));
+        t.insert(
+            "validation".into(),
+            format!(
+                "{:.4} on all infilled frames of held-out windows; linear interpolation {:.4}",
+                v.loss, v.interpolation_loss
+            ),
+        );
     }
     t.insert("command".into(), format!("choreo data transitions && choreo train transnet --size small --steps {} --out checkpoints/transnet", state.step));
     let card = TransCard {
@@ -34,7 +54,11 @@ fn main() {
     };
     let out = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/models");
     std::fs::create_dir_all(&out).unwrap();
-    std::fs::write(out.join("transnet.safetensors"), choreo::nets::card::checkpoint_with_stats(dir).unwrap()).unwrap();
+    std::fs::write(
+        out.join("transnet.safetensors"),
+        choreo::nets::card::checkpoint_with_stats(dir).unwrap(),
+    )
+    .unwrap();
     std::fs::write(out.join("transnet.ron"), card.to_text("What assets/models/transnet.safetensors is. Written by `cargo run --release -p choreo-lab --bin ship_transnet`.")).unwrap();
     println!("shipped {} (step {}) to {}", dir.display(), state.step, out.display());
 }

@@ -10,15 +10,22 @@ fn main() {
     let mut args = std::env::args().skip(1);
     let dir = args.next().expect("checkpoint dir");
     let dir = Path::new(&dir);
-    let metrics: BTreeMap<String, String> = args.next().map(|f| ron::from_str(&std::fs::read_to_string(f).unwrap()).unwrap()).unwrap_or_default();
-    let state: choreo::train::walknet::State = serde_json::from_str(&std::fs::read_to_string(dir.join("state.json")).unwrap()).unwrap();
+    let metrics: BTreeMap<String, String> = args
+        .next()
+        .map(|f| ron::from_str(&std::fs::read_to_string(f).unwrap()).unwrap())
+        .unwrap_or_default();
+    let state: choreo::train::walknet::State =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("state.json")).unwrap()).unwrap();
     let mut training = BTreeMap::new();
     training.insert("steps".into(), state.step.to_string());
     training.insert("batch".into(), state.batch.to_string());
     training.insert("learning rate".into(), format!("{:e}", state.lr));
     training.insert("goals".into(), state.goals.clone());
     let feet = if state.foot_weight > 0.0 || state.contact_weight > 0.0 {
-        format!("; plus foot terms (train::feet): {} × foot joints' positions (m²), {} × planted feet's slide (m²/frame)", state.foot_weight, state.contact_weight)
+        format!(
+            "; plus foot terms (train::feet): {} × foot joints' positions (m²), {} × planted feet's slide (m²/frame)",
+            state.foot_weight, state.contact_weight
+        )
     } else {
         String::new()
     };
@@ -30,7 +37,8 @@ fn main() {
         training.insert("validation loss after 10 own frames".into(), format!("{r:.4}"));
     }
     training.insert("train loss".into(), format!("{:.4}", state.train_loss));
-    training.insert("validation loss".into(), state.val_loss.map_or("-".into(), |v| format!("{v:.4}")));
+    training
+        .insert("validation loss".into(), state.val_loss.map_or("-".into(), |v| format!("{v:.4}")));
     training.insert("command".into(), format!("choreo data build && choreo train walknet --size small --steps {} --out {}{}", state.step, dir.display(), if feet.is_empty() { String::new() } else { format!(" --foot-weight {} --contact-weight {} (fine-tuned from step 15,000 of checkpoints/walknet, lr {:e})", state.foot_weight, state.contact_weight, state.lr) }));
     let card = ModelCard {
         name: "WalkNet (choreo, small)".into(),
@@ -42,7 +50,11 @@ fn main() {
     };
     let out = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/models");
     std::fs::create_dir_all(&out).unwrap();
-    std::fs::write(out.join("walknet.safetensors"), choreo::nets::card::checkpoint_with_stats(dir).unwrap()).unwrap();
+    std::fs::write(
+        out.join("walknet.safetensors"),
+        choreo::nets::card::checkpoint_with_stats(dir).unwrap(),
+    )
+    .unwrap();
     std::fs::write(out.join("walknet.ron"), card.to_text("What assets/models/walknet.safetensors is. Written by `cargo run --release -p choreo-lab --bin ship_walknet`.")).unwrap();
     println!("shipped {} (step {}) to {}", dir.display(), state.step, out.display());
 }

@@ -3,7 +3,7 @@
 //! contacts). The shipped weights by default; `--size` times random weights of a size.
 
 use crate::cli::args::Size;
-use crate::engine::walk::{follow, place_seed, WalkModel};
+use crate::engine::walk::{WalkModel, follow, place_seed};
 use crate::nav::Goal;
 use crate::nets::walknet::WalkNetConfig;
 use glam::Vec3;
@@ -34,7 +34,9 @@ pub enum Command {
 pub fn run(c: Command) -> ExitCode {
     match c {
         Command::Ik { runs } => ik(runs),
-        Command::Walknet { checkpoint, size, seconds } => walknet(checkpoint.as_deref(), size, seconds),
+        Command::Walknet { checkpoint, size, seconds } => {
+            walknet(checkpoint.as_deref(), size, seconds)
+        }
     }
 }
 
@@ -59,7 +61,9 @@ fn walknet(checkpoint: Option<&Path>, size: Option<Size>, seconds: f32) -> ExitC
     // untrained model stalls at its first goal after `max_frames_per_goal` frames, which
     // times the same.
     let seed = place_seed(&crate::engine::walk::seed_walk(), Vec3::ZERO, Vec3::Z);
-    let goals: Vec<Goal> = (1..=(seconds * 1.5).ceil().max(1.0) as usize).map(|i| Goal { position: Vec3::new(0.0, 0.0, i as f32), tangent: Vec3::Z }).collect();
+    let goals: Vec<Goal> = (1..=(seconds * 1.5).ceil().max(1.0) as usize)
+        .map(|i| Goal { position: Vec3::new(0.0, 0.0, i as f32), tangent: Vec3::Z })
+        .collect();
     let params = crate::engine::run::EngineParams::default();
     let mut runs = Vec::new();
     for _ in 0..3 {
@@ -72,7 +76,13 @@ fn walknet(checkpoint: Option<&Path>, size: Option<Size>, seconds: f32) -> ExitC
             }
         };
         let net = t.elapsed().as_secs_f64();
-        let cx = crate::engine::passes::Context { lead_in: &seed, floor: 0.0, obstacles: None, held: &[], engine_placed: &[] };
+        let cx = crate::engine::passes::Context {
+            lead_in: &seed,
+            floor: 0.0,
+            obstacles: None,
+            held: &[],
+            engine_placed: &[],
+        };
         let _ = crate::engine::passes::apply(m.clone(), &cx, &params.passes);
         runs.push((t.elapsed().as_secs_f64(), net, m.len()));
     }
@@ -82,7 +92,12 @@ fn walknet(checkpoint: Option<&Path>, size: Option<Size>, seconds: f32) -> ExitC
     let flops = model.net.config.flops();
     outln!(
         "WalkNet {:?}: {frames} frames ({:.1} s of motion) in {total:.2} s (median of 3; the network {net:.2} s, smoothing and foot contacts the rest): {:.2} ms/frame, real-time ×{:.1}; {:.1} MFLOP per call ({:.2} GFLOP/s)",
-        model.net.config, frames as f64 / 30.0, per * 1e3, (1.0 / 30.0) / per, flops as f64 / 1e6, flops as f64 / (net / frames as f64) / 1e9
+        model.net.config,
+        frames as f64 / 30.0,
+        per * 1e3,
+        (1.0 / 30.0) / per,
+        flops as f64 / 1e6,
+        flops as f64 / (net / frames as f64) / 1e9
     );
     ExitCode::SUCCESS
 }
@@ -101,14 +116,36 @@ fn ik(runs: usize) -> ExitCode {
     };
     let opts = crate::lang::compile::Options::default();
     let mut problems = Vec::new();
-    for script in ["walk_to wardrobe\ngrab at 1.0m", "walk_to wardrobe\ngrab at 1.8m", "sit on couch", "lean on kitchen_table"] {
+    for script in [
+        "walk_to wardrobe\ngrab at 1.0m",
+        "walk_to wardrobe\ngrab at 1.8m",
+        "sit on couch",
+        "lean on kitchen_table",
+    ] {
         let out = crate::lang::compile::compile_source("bench.choreo", script.into(), None, &opts);
-        let Some(act) = out.plan.as_ref().and_then(|p| p.steps.iter().rev().find_map(|s| if let crate::plan::Step::Act(a) = s { Some(a.clone()) } else { None })) else {
+        let Some(act) = out.plan.as_ref().and_then(|p| {
+            p.steps.iter().rev().find_map(|s| {
+                if let crate::plan::Step::Act(a) = s { Some(a.clone()) } else { None }
+            })
+        }) else {
             eprintln!("error: `{script}` did not compile on the embedded house");
             return ExitCode::from(1);
         };
-        let kps: Vec<(usize, Vec3)> = act.keypoints.iter().filter_map(|(j, p)| joint_index(j).map(|i| (i, Vec3::from_array(*p)))).collect();
-        problems.push((script.replace('\n', "; "), crate::ik::Problem { seat: crate::ik::seat_of(&kps, 0.0), keypoints: kps, facing: Vec3::from_array(act.facing), floor: 0.0, seed: None }));
+        let kps: Vec<(usize, Vec3)> = act
+            .keypoints
+            .iter()
+            .filter_map(|(j, p)| joint_index(j).map(|i| (i, Vec3::from_array(*p))))
+            .collect();
+        problems.push((
+            script.replace('\n', "; "),
+            crate::ik::Problem {
+                seat: crate::ik::seat_of(&kps, 0.0),
+                keypoints: kps,
+                facing: Vec3::from_array(act.facing),
+                floor: 0.0,
+                seed: None,
+            },
+        ));
     }
     let o = crate::ik::Options::default();
     let mut all = Vec::new();
@@ -123,13 +160,22 @@ fn ik(runs: usize) -> ExitCode {
             times.push(t.elapsed().as_secs_f64());
         }
         times.sort_by(f64::total_cmp);
-        outln!("{name}: median {:.3} s (min {:.3}, max {:.3})", times[times.len() / 2], times[0], times[times.len() - 1]);
+        outln!(
+            "{name}: median {:.3} s (min {:.3}, max {:.3})",
+            times[times.len() / 2],
+            times[0],
+            times[times.len() - 1]
+        );
         all.extend(times);
     }
     all.sort_by(f64::total_cmp);
     outln!(
         "IK, {} candidates × {} steps: median {:.3} s per anchor over {} solves; decoder {:.2} MFLOP per candidate and step",
-        o.candidates, o.iterations, all[all.len() / 2], all.len(), prior.net.decode_flops() as f64 / 1e6
+        o.candidates,
+        o.iterations,
+        all[all.len() / 2],
+        all.len(),
+        prior.net.decode_flops() as f64 / 1e6
     );
     ExitCode::SUCCESS
 }

@@ -1,10 +1,10 @@
 //! `choreo convert CLIP -o OUT`: one motion clip, retargeted, written in the format the output's
 //! extension names.
 
-use crate::cli::args::Up;
-use crate::files::write_atomically;
 use crate::body::mesh::BodyMesh;
+use crate::cli::args::Up;
 use crate::export::{self, Take};
+use crate::files::write_atomically;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -34,13 +34,24 @@ fn convert(clip: &Path, output: &Path, z_up: bool) -> ExitCode {
             return ExitCode::from(1);
         }
     };
-    let take = Take { motion: &r.motion, mesh: Some(BodyMesh::get()), scene: None, doc: format!("choreo convert {}", clip.display()) };
+    let take = Take {
+        motion: &r.motion,
+        mesh: Some(BodyMesh::get()),
+        scene: None,
+        doc: format!("choreo convert {}", clip.display()),
+    };
     let bytes = export::encode(&take, output).expect("checked by `writable`");
     if let Err(e) = write_atomically(output, &bytes) {
         eprintln!("error: cannot write `{}`: {e}", output.display());
         return ExitCode::from(1);
     }
-    let mean = r.bone_error_deg.iter().map(|b| b.1).sum::<f32>() / r.bone_error_deg.len().max(1) as f32;
-    eprintln!("{}: {} frames ({:.1} s at 30 fps), mean bone-direction error {mean:.2}°", output.display(), r.motion.len(), r.motion.duration());
+    let mean =
+        r.bone_error_deg.iter().map(|b| b.1).sum::<f32>() / r.bone_error_deg.len().max(1) as f32;
+    eprintln!(
+        "{}: {} frames ({:.1} s at 30 fps), mean bone-direction error {mean:.2}°",
+        output.display(),
+        r.motion.len(),
+        r.motion.duration()
+    );
     ExitCode::SUCCESS
 }

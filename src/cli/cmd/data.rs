@@ -2,8 +2,8 @@
 //! and the training caches built from it, behind progress bars.
 
 use super::fail;
-use crate::data::dataset;
 use crate::data::DataError;
+use crate::data::dataset;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -88,7 +88,12 @@ fn body(glb: &Path, map: &Path, output: &Path) -> ExitCode {
             if let Err(e) = crate::files::write_atomically(output, &mesh.to_safetensors()) {
                 return fail(format!("cannot write `{}`: {e}", output.display()));
             }
-            eprintln!("{}: {} vertices, {} triangles", output.display(), mesh.positions.len(), mesh.triangles.len());
+            eprintln!(
+                "{}: {} vertices, {} triangles",
+                output.display(),
+                mesh.positions.len(),
+                mesh.triangles.len()
+            );
             ExitCode::SUCCESS
         }
         Err(e) => fail(e),
@@ -96,7 +101,9 @@ fn body(glb: &Path, map: &Path, output: &Path) -> ExitCode {
 }
 
 /// A cache build behind a progress bar.
-fn with_progress<T>(build: impl FnOnce(&(dyn Fn(usize, usize) + Sync)) -> Result<T, DataError>) -> Result<T, DataError> {
+fn with_progress<T>(
+    build: impl FnOnce(&(dyn Fn(usize, usize) + Sync)) -> Result<T, DataError>,
+) -> Result<T, DataError> {
     let bar = indicatif::ProgressBar::new(0);
     let progress = |i: usize, n: usize| {
         bar.set_length(n as u64);
@@ -117,7 +124,16 @@ fn build(dir: &Path, output: &Path) -> ExitCode {
     }
     outln!(
         "{}: {} clips ({} train, {} validation; ×2 mirrored), {:.1} min, {} frames; speed {:.2}–{:.2} m/s; turning {:.0} to {:.0} °/s",
-        output.display(), s.clips, s.train_clips, s.validation_clips, s.minutes, ds.frames.len(), s.speed_range.0, s.speed_range.1, s.turn_range_deg_per_s.0, s.turn_range_deg_per_s.1
+        output.display(),
+        s.clips,
+        s.train_clips,
+        s.validation_clips,
+        s.minutes,
+        ds.frames.len(),
+        s.speed_range.0,
+        s.speed_range.1,
+        s.turn_range_deg_per_s.0,
+        s.turn_range_deg_per_s.1
     );
     ExitCode::SUCCESS
 }
@@ -132,7 +148,14 @@ fn poses(dir: &Path, output: &Path) -> ExitCode {
     }
     outln!(
         "{}: {} clips ({} walking, one pose in {}; the rest one in {}; ×2 mirrored), {:.1} min, {} training and {} validation poses",
-        output.display(), s.clips, s.walking_clips, crate::data::poses::WALK_STRIDE, crate::data::poses::OTHER_STRIDE, s.minutes, s.train_poses, s.validation_poses
+        output.display(),
+        s.clips,
+        s.walking_clips,
+        crate::data::poses::WALK_STRIDE,
+        crate::data::poses::OTHER_STRIDE,
+        s.minutes,
+        s.train_poses,
+        s.validation_poses
     );
     ExitCode::SUCCESS
 }
@@ -149,7 +172,12 @@ fn transitions(dir: &Path, output: &Path) -> ExitCode {
     let sitting = ds.names.iter().filter(|n| dataset::is_sitting(n)).count() / 2;
     outln!(
         "{}: {} clips of at least {min} frames ({} train, {} validation; ×2 mirrored; {sitting} sit clips), {:.1} min, {} frames",
-        output.display(), s.clips, s.train_clips, s.validation_clips, s.minutes, ds.frames.len()
+        output.display(),
+        s.clips,
+        s.train_clips,
+        s.validation_clips,
+        s.minutes,
+        ds.frames.len()
     );
     ExitCode::SUCCESS
 }

@@ -92,7 +92,13 @@ struct WalkEnd {
     seconds: f32,
 }
 
-fn script(plan: &crate::plan::Plan, scene: &crate::scene::Scene, weights: &Weights, params: crate::engine::run::EngineParams, json: bool) -> ExitCode {
+fn script(
+    plan: &crate::plan::Plan,
+    scene: &crate::scene::Scene,
+    weights: &Weights,
+    params: crate::engine::run::EngineParams,
+    json: bool,
+) -> ExitCode {
     let model = match super::run::load_model(weights) {
         Ok(m) => m,
         Err(e) => {
@@ -108,31 +114,68 @@ fn script(plan: &crate::plan::Plan, scene: &crate::scene::Scene, weights: &Weigh
             return ExitCode::from(1);
         }
     };
-    let walks: Vec<&crate::plan::Walk> = plan.steps.iter().filter_map(|s| if let crate::plan::Step::Walk(w) = s { Some(w) } else { None }).collect();
-    let path: Vec<glam::Vec3> = walks.iter().flat_map(|w| w.path.iter().map(|p| glam::Vec3::from_array(*p))).collect();
+    let walks: Vec<&crate::plan::Walk> = plan
+        .steps
+        .iter()
+        .filter_map(|s| if let crate::plan::Step::Walk(w) = s { Some(w) } else { None })
+        .collect();
+    let path: Vec<glam::Vec3> =
+        walks.iter().flat_map(|w| w.path.iter().map(|p| glam::Vec3::from_array(*p))).collect();
     // Where the body should end: the last walk's target, if the script ends walking.
     let goal = match plan.steps.last() {
         Some(crate::plan::Step::Walk(w)) => Some(glam::Vec3::from_array(w.to)),
         _ => None,
     };
-    let mut m = crate::eval::evaluate(&done.motion, scene.floor_height, (!path.is_empty()).then_some(&path[..]), goal, Some(&grid));
+    let mut m = crate::eval::evaluate(
+        &done.motion,
+        scene.floor_height,
+        (!path.is_empty()).then_some(&path[..]),
+        goal,
+        Some(&grid),
+    );
     // Sitting on a couch or leaning on a table puts the body where the grid has furniture: only
     // walking frames count as in geometry.
     use crate::engine::run::PhaseKind;
     let skel = crate::body::Skeleton::get();
-    let walking: Vec<usize> = done.phases.iter().filter(|ph| ph.kind == PhaseKind::Walk).flat_map(|ph| ph.frames.clone()).collect();
-    m.penetrating_frames = Some(walking.iter().filter(|&&f| done.motion.pose(skel, f).positions.iter().any(|j| grid.is_inside(*j))).count());
+    let walking: Vec<usize> = done
+        .phases
+        .iter()
+        .filter(|ph| ph.kind == PhaseKind::Walk)
+        .flat_map(|ph| ph.frames.clone())
+        .collect();
+    m.penetrating_frames = Some(
+        walking
+            .iter()
+            .filter(|&&f| done.motion.pose(skel, f).positions.iter().any(|j| grid.is_inside(*j)))
+            .count(),
+    );
     // Foot skate over the transitions (TransNet's frames), as the paper's §4.3 measures it.
-    let transition: Vec<std::ops::Range<usize>> = done.phases.iter().filter(|ph| ph.kind.is_transition()).map(|ph| ph.frames.clone()).collect();
+    let transition: Vec<std::ops::Range<usize>> = done
+        .phases
+        .iter()
+        .filter(|ph| ph.kind.is_transition())
+        .map(|ph| ph.frames.clone())
+        .collect();
     let transitions = (!transition.is_empty()).then(|| {
         let mesh = crate::body::mesh::BodyMesh::get();
-        let toe = crate::eval::vertex_track(&done.motion, mesh, skel, crate::eval::right_toe_vertex(mesh));
-        let joints: Vec<glam::Vec3> = (0..done.motion.len()).map(|f| done.motion.pose(skel, f).positions[11]).collect();
+        let toe = crate::eval::vertex_track(
+            &done.motion,
+            mesh,
+            skel,
+            crate::eval::right_toe_vertex(mesh),
+        );
+        let joints: Vec<glam::Vec3> =
+            (0..done.motion.len()).map(|f| done.motion.pose(skel, f).positions[11]).collect();
         let n: usize = transition.iter().map(|r| r.len()).sum();
-        let weighted = |skate: &dyn Fn(std::ops::Range<usize>) -> f32| transition.iter().map(|r| skate(r.clone()) * r.len() as f32).sum::<f32>() / n.max(1) as f32;
+        let weighted = |skate: &dyn Fn(std::ops::Range<usize>) -> f32| {
+            transition.iter().map(|r| skate(r.clone()) * r.len() as f32).sum::<f32>()
+                / n.max(1) as f32
+        };
         Transitions {
             frames: n,
-            foot_skate_vertex: weighted(&|r| crate::eval::skate::foot_skate(&toe[r], scene.floor_height)),
+            foot_skate_vertex: weighted(&|r| {
+                crate::eval::skate::foot_skate(&toe[r], scene.floor_height)
+            }),
             foot_skate_joint: weighted(&|r| crate::eval::skate::joint_skate(&joints[r])),
         }
     });
@@ -144,18 +187,40 @@ fn script(plan: &crate::plan::Plan, scene: &crate::scene::Scene, weights: &Weigh
         .filter_map(|(seg, step)| {
             let crate::plan::Step::Walk(w) = step else { return None };
             let r = done.motion.root.get(seg.frames.end.checked_sub(1)?)?;
-            Some(WalkEnd { line: seg.line, goal_error: r.with_y(0.0).distance(glam::Vec3::from_array(w.to).with_y(0.0)), length: w.length, seconds: seg.frames.len() as f32 / done.motion.fps })
+            Some(WalkEnd {
+                line: seg.line,
+                goal_error: r.with_y(0.0).distance(glam::Vec3::from_array(w.to).with_y(0.0)),
+                length: w.length,
+                seconds: seg.frames.len() as f32 / done.motion.fps,
+            })
         })
         .collect();
     if json {
-        outln!("{}", serde_json::to_string_pretty(&serde_json::json!({ "metrics": m, "walks": ends, "transitions": transitions })).unwrap_or_default());
+        outln!(
+            "{}",
+            serde_json::to_string_pretty(
+                &serde_json::json!({ "metrics": m, "walks": ends, "transitions": transitions })
+            )
+            .unwrap_or_default()
+        );
     } else {
         out!("{}", m.table());
         if let Some(t) = &transitions {
-            outln!("transitions            {} frames; foot skate {:.3} (toe vertex) / {:.3} (toe joint) cm/frame", t.frames, t.foot_skate_vertex, t.foot_skate_joint);
+            outln!(
+                "transitions            {} frames; foot skate {:.3} (toe vertex) / {:.3} (toe joint) cm/frame",
+                t.frames,
+                t.foot_skate_vertex,
+                t.foot_skate_joint
+            );
         }
         for e in &ends {
-            outln!("walk on line {:<3}     ends {:.3} m from its target; {:.1} m in {:.1} s", e.line, e.goal_error, e.length, e.seconds);
+            outln!(
+                "walk on line {:<3}     ends {:.3} m from its target; {:.1} m in {:.1} s",
+                e.line,
+                e.goal_error,
+                e.length,
+                e.seconds
+            );
         }
     }
     ExitCode::SUCCESS

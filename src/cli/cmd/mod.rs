@@ -18,13 +18,17 @@ use std::process::ExitCode;
 
 /// Compile the script of `a`, then, if `anchors`, solve its anchor poses with the shipped prior.
 pub(crate) fn compile(a: &ScriptArgs, anchors: bool) -> Output {
-    let opts = lang::Options { scene: a.scene.clone(), up: a.up.map(Into::into), ..Default::default() };
+    let opts =
+        lang::Options { scene: a.scene.clone(), up: a.up.map(Into::into), ..Default::default() };
     let mut out = lang::compile_path(&a.script, &opts);
     if anchors {
         match crate::ik::AnchorSolver::shipped() {
             Ok(solver) => crate::anchors::solve(&mut out, solver),
             Err(e) => {
-                out.diagnostics.push(lang::Diagnostic::error(lang::codes::IMPOSSIBLE_POSE, format!("anchor poses cannot be solved: the shipped pose prior: {e}")));
+                out.diagnostics.push(lang::Diagnostic::error(
+                    lang::codes::IMPOSSIBLE_POSE,
+                    format!("anchor poses cannot be solved: the shipped pose prior: {e}"),
+                ));
                 out.plan = None;
             }
         }
@@ -36,9 +40,15 @@ pub(crate) fn compile(a: &ScriptArgs, anchors: bool) -> Output {
 /// standard output.
 pub(crate) fn report(out: &Output, format: Format) {
     match format {
-        Format::Json => outln!("{}", serde_json::to_string_pretty(&out.report_json()).unwrap_or_default()),
+        Format::Json => {
+            outln!("{}", serde_json::to_string_pretty(&out.report_json()).unwrap_or_default())
+        }
         Format::Human => {
-            let _ = write!(std::io::stderr().lock(), "{}", out.render_report(std::io::stderr().is_terminal()));
+            let _ = write!(
+                std::io::stderr().lock(),
+                "{}",
+                out.render_report(std::io::stderr().is_terminal())
+            );
         }
     }
 }

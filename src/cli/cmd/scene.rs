@@ -1,8 +1,8 @@
 //! `choreo scene`: what a script can name and do in a scene.
 
-use crate::nav::{Grid, NavConfig};
-use crate::scene::{self, surfaces, Scene, UpAxis};
 use crate::cli::args::Up;
+use crate::nav::{Grid, NavConfig};
+use crate::scene::{self, Scene, UpAxis, surfaces};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -39,7 +39,11 @@ fn list(path: Option<&Path>, up: Option<UpAxis>, map: bool) -> ExitCode {
     out!("{}", listing(&scene));
     let grid = Grid::build(&scene, NavConfig::default());
     let free = grid.free_cells().count() as f32 * grid.config.cell * grid.config.cell;
-    outln!("\nwalkable floor: {free:.1} m² for a body {:.2} m wide (grid {:.2} m)", 2.0 * grid.config.body_radius, grid.config.cell);
+    outln!(
+        "\nwalkable floor: {free:.1} m² for a body {:.2} m wide (grid {:.2} m)",
+        2.0 * grid.config.body_radius,
+        grid.config.cell
+    );
     if map {
         out!("{}", text_map(&scene, &grid));
     }
@@ -52,27 +56,49 @@ pub fn listing(scene: &Scene) -> String {
     let b = scene.bounds.size();
     s.push_str(&format!(
         "scene {}: {} objects, up {}, {:.1} × {:.1} m, floor at {:.3} m\n",
-        scene.name, scene.objects.len(), scene.up.axis, b.x, b.z, scene.floor_height
+        scene.name,
+        scene.objects.len(),
+        scene.up.axis,
+        b.x,
+        b.z,
+        scene.floor_height
     ));
     s.push_str(&format!("categories: {}\n\n", scene.categories().join(", ")));
-    s.push_str(&format!("{:<28} {:<18} {:>20}  {:>14}  surfaces\n", "instance", "category", "size w×d×h (m)", "at (file x, y)"));
+    s.push_str(&format!(
+        "{:<28} {:<18} {:>20}  {:>14}  surfaces\n",
+        "instance", "category", "size w×d×h (m)", "at (file x, y)"
+    ));
     let mut order: Vec<usize> = (0..scene.objects.len()).collect();
-    order.sort_by(|a, b| scene.objects[*a].category.cmp(&scene.objects[*b].category).then(scene.objects[*a].instance.cmp(&scene.objects[*b].instance)));
+    order.sort_by(|a, b| {
+        scene.objects[*a]
+            .category
+            .cmp(&scene.objects[*b].category)
+            .then(scene.objects[*a].instance.cmp(&scene.objects[*b].instance))
+    });
     for i in order {
         let o = &scene.objects[i];
         let size = o.aabb.size();
         let c = o.aabb.center().with_y(scene.floor_height);
         let mut notes = Vec::new();
         if let Some(seat) = surfaces::seat(scene, i, c) {
-            notes.push(format!("sit at {:.2} m{}", seat.height, if seat.has_backrest { " (backrest)" } else { "" }));
+            notes.push(format!(
+                "sit at {:.2} m{}",
+                seat.height,
+                if seat.has_backrest { " (backrest)" } else { "" }
+            ));
         }
         if let Some(top) = surfaces::top_surface(scene, i)
-            && (0.5..=1.3).contains(&top.height) {
-                notes.push(format!("lean/put at {:.2} m", top.height));
-            }
+            && (0.5..=1.3).contains(&top.height)
+        {
+            notes.push(format!("lean/put at {:.2} m", top.height));
+        }
         let h = o.aabb.max.y - scene.floor_height;
         if h > 0.2 && o.aabb.min.y - scene.floor_height < 2.0 {
-            notes.push(format!("grab {:.1}–{:.1} m", (o.aabb.min.y - scene.floor_height).max(0.0), h.min(2.0)));
+            notes.push(format!(
+                "grab {:.1}–{:.1} m",
+                (o.aabb.min.y - scene.floor_height).max(0.0),
+                h.min(2.0)
+            ));
         }
         s.push_str(&format!(
             "{:<28} {:<18} {:>20}  {:>14}  {}\n",
@@ -91,10 +117,15 @@ fn text_map(scene: &Scene, grid: &Grid) -> String {
     let step = 4;
     let mut out = String::new();
     let flip = scene.up.axis == UpAxis::Z; // draw the file's +y upward
-    let rows: Vec<i32> = if flip { (0..grid.nz).step_by(step).collect() } else { (0..grid.nz).step_by(step).rev().collect() };
+    let rows: Vec<i32> = if flip {
+        (0..grid.nz).step_by(step).collect()
+    } else {
+        (0..grid.nz).step_by(step).rev().collect()
+    };
     for j in rows {
         for i in (0..grid.nx).step_by(step) {
-            let block = (0..step as i32).flat_map(|a| (0..step as i32).map(move |b| (i + a, j + b)));
+            let block =
+                (0..step as i32).flat_map(|a| (0..step as i32).map(move |b| (i + a, j + b)));
             let cells: Vec<_> = block.filter_map(|c| grid.index(c).map(|k| (c, k))).collect();
             let ch = if cells.iter().any(|(c, _)| grid.is_free(*c)) {
                 '.'

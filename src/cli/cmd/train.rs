@@ -147,18 +147,29 @@ fn drive(t: &mut impl Training, steps: u64, every: u64, out: &Path) -> ExitCode 
             eprintln!("resuming {} at step {}", out.display(), t.step_count());
         }
         std::fs::create_dir_all(out)?;
-        let mut log = std::fs::OpenOptions::new().create(true).append(true).open(out.join("log.csv"))?;
+        let mut log =
+            std::fs::OpenOptions::new().create(true).append(true).open(out.join("log.csv"))?;
         let bar = indicatif::ProgressBar::new(steps);
-        bar.set_style(indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} {per_sec} eta {eta} {msg}").unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()));
+        bar.set_style(
+            indicatif::ProgressStyle::with_template(
+                "{bar:40} {pos}/{len} {per_sec} eta {eta} {msg}",
+            )
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
         bar.set_position(t.step_count());
         let started = std::time::Instant::now();
         while t.step_count() < steps {
             let loss = t.step()?;
             bar.set_position(t.step_count());
             bar.set_message(t.message(loss));
-            if t.step_count() % every.max(1) == 0 || t.step_count() == steps {
+            if t.step_count().is_multiple_of(every.max(1)) || t.step_count() == steps {
                 let (columns, line) = t.validate()?;
-                writeln!(log, "{},{loss},{columns},{:.1}", t.step_count(), started.elapsed().as_secs_f64())?;
+                writeln!(
+                    log,
+                    "{},{loss},{columns},{:.1}",
+                    t.step_count(),
+                    started.elapsed().as_secs_f64()
+                )?;
                 t.checkpoint(out)?;
                 bar.println(format!("step {} train {loss:.4} {line}", t.step_count()));
             }
@@ -186,7 +197,13 @@ impl Training for WalkNetRun<'_> {
         let v = self.0.validate(self.1)?;
         let r = self.0.validate_rollout(self.1)?;
         let s = self.0.validate_planted_slide(self.1)?;
-        Ok((format!("{v},{r},{s}"), format!("validation {v:.4}, after {} own frames {r:.4}, planted feet slide {s:.2} cm", crate::train::walknet::VALIDATION_ROLLOUT)))
+        Ok((
+            format!("{v},{r},{s}"),
+            format!(
+                "validation {v:.4}, after {} own frames {r:.4}, planted feet slide {s:.2} cm",
+                crate::train::walknet::VALIDATION_ROLLOUT
+            ),
+        ))
     }
     fn checkpoint(&self, dir: &Path) -> candle_core::Result<()> {
         self.0.checkpoint(dir)
@@ -201,16 +218,37 @@ fn walknet(a: &WalkNetArgs) -> ExitCode {
         Size::Small => WalkNetConfig::SMALL,
         Size::Paper => WalkNetConfig::PAPER,
     };
-    let config = WalkNetConfig { residual: a.residual, extrapolate_root: a.residual && a.extrapolate_root, ..config };
+    let config = WalkNetConfig {
+        residual: a.residual,
+        extrapolate_root: a.residual && a.extrapolate_root,
+        ..config
+    };
     let (steps, batch, lr) = (a.run.steps, a.run.batch.unwrap_or(32), a.run.lr.unwrap_or(3e-4));
-    let (out, checkpoint_every) = (a.run.out.clone().unwrap_or_else(|| "checkpoints/walknet".into()), a.run.checkpoint_every.unwrap_or(250));
-    let (input_noise, rollout, foot_weight, contact_weight) = (a.input_noise, a.rollout, a.foot_weight, a.contact_weight);
+    let (out, checkpoint_every) = (
+        a.run.out.clone().unwrap_or_else(|| "checkpoints/walknet".into()),
+        a.run.checkpoint_every.unwrap_or(250),
+    );
+    let (input_noise, rollout, foot_weight, contact_weight) =
+        (a.input_noise, a.rollout, a.foot_weight, a.contact_weight);
     let out = out.as_path();
     let ds = match Dataset::load(&a.data) {
         Ok(d) => d,
         Err(e) => return fail(e),
     };
-    let opts = Options { config, steps, batch, lr, dir: out.to_path_buf(), checkpoint_every, validate_every: checkpoint_every, seed: 7, input_noise, rollout, foot_weight, contact_weight };
+    let opts = Options {
+        config,
+        steps,
+        batch,
+        lr,
+        dir: out.to_path_buf(),
+        checkpoint_every,
+        validate_every: checkpoint_every,
+        seed: 7,
+        input_noise,
+        rollout,
+        foot_weight,
+        contact_weight,
+    };
     match Trainer::new(&opts, &ds) {
         Ok(t) => drive(&mut WalkNetRun(t, &ds), steps, checkpoint_every, out),
         Err(e) => fail(e),
@@ -230,7 +268,10 @@ impl Training for PriorRun<'_> {
         let v = self.0.validate(self.1, 20_000)?;
         Ok((
             format!("{},{},{},{}", v.loss, v.joint_error_cm, v.rotation_error_deg, v.kl),
-            format!("validation {:.4}: joints {:.2} cm, rotations {:.2}°, KL {:.1}", v.loss, v.joint_error_cm, v.rotation_error_deg, v.kl),
+            format!(
+                "validation {:.4}: joints {:.2} cm, rotations {:.2}°, KL {:.1}",
+                v.loss, v.joint_error_cm, v.rotation_error_deg, v.kl
+            ),
         ))
     }
     fn checkpoint(&self, dir: &Path) -> candle_core::Result<()> {
@@ -245,14 +286,27 @@ fn prior(a: &PriorArgs) -> ExitCode {
         PriorSize::Standard => PriorConfig::STANDARD,
         PriorSize::Tiny => PriorConfig::TINY,
     };
-    let (steps, batch, lr, kl_weight) = (a.run.steps, a.run.batch.unwrap_or(256), a.run.lr.unwrap_or(1e-3), a.kl);
-    let (out, checkpoint_every) = (a.run.out.clone().unwrap_or_else(|| "checkpoints/prior".into()), a.run.checkpoint_every.unwrap_or(500));
+    let (steps, batch, lr, kl_weight) =
+        (a.run.steps, a.run.batch.unwrap_or(256), a.run.lr.unwrap_or(1e-3), a.kl);
+    let (out, checkpoint_every) = (
+        a.run.out.clone().unwrap_or_else(|| "checkpoints/prior".into()),
+        a.run.checkpoint_every.unwrap_or(500),
+    );
     let out = out.as_path();
     let set = match crate::data::poses::PoseSet::load(&a.data) {
         Ok(d) => d,
         Err(e) => return fail(e),
     };
-    let opts = Options { config, steps, batch, lr, dir: out.to_path_buf(), checkpoint_every, seed: 11, kl_weight };
+    let opts = Options {
+        config,
+        steps,
+        batch,
+        lr,
+        dir: out.to_path_buf(),
+        checkpoint_every,
+        seed: 11,
+        kl_weight,
+    };
     match Trainer::new(&opts, &set) {
         Ok(t) => drive(&mut PriorRun(t, &set), steps, checkpoint_every, out),
         Err(e) => fail(e),
@@ -275,7 +329,13 @@ impl Training for TransNetRun<'_> {
         let v = self.0.validate(self.1)?;
         let masked = self.0.masked_at(self.0.state.step);
         let slide = v.planted_slide_cm.unwrap_or(f32::NAN);
-        Ok((format!("{masked},{},{},{slide}", v.loss, v.interpolation_loss), format!("({masked} masked); validation {:.4}, linear interpolation {:.4}, planted feet slide {slide:.2} cm", v.loss, v.interpolation_loss)))
+        Ok((
+            format!("{masked},{},{},{slide}", v.loss, v.interpolation_loss),
+            format!(
+                "({masked} masked); validation {:.4}, linear interpolation {:.4}, planted feet slide {slide:.2} cm",
+                v.loss, v.interpolation_loss
+            ),
+        ))
     }
     fn checkpoint(&self, dir: &Path) -> candle_core::Result<()> {
         self.0.checkpoint(dir)
@@ -290,15 +350,33 @@ fn transnet(a: &TransNetArgs) -> ExitCode {
         Size::Small => TransNetConfig::SMALL,
         Size::Paper => TransNetConfig::PAPER,
     };
-    let (steps, batch, lr, curriculum) = (a.run.steps, a.run.batch.unwrap_or(16), a.run.lr.unwrap_or(3e-4), a.curriculum);
-    let (input_noise, velocity_weight, foot_weight, contact_weight) = (a.input_noise, a.velocity_weight, a.foot_weight, a.contact_weight);
-    let (out, checkpoint_every) = (a.run.out.clone().unwrap_or_else(|| "checkpoints/transnet".into()), a.run.checkpoint_every.unwrap_or(250));
+    let (steps, batch, lr, curriculum) =
+        (a.run.steps, a.run.batch.unwrap_or(16), a.run.lr.unwrap_or(3e-4), a.curriculum);
+    let (input_noise, velocity_weight, foot_weight, contact_weight) =
+        (a.input_noise, a.velocity_weight, a.foot_weight, a.contact_weight);
+    let (out, checkpoint_every) = (
+        a.run.out.clone().unwrap_or_else(|| "checkpoints/transnet".into()),
+        a.run.checkpoint_every.unwrap_or(250),
+    );
     let out = out.as_path();
     let ds = match Dataset::load(&a.data) {
         Ok(d) => d,
         Err(e) => return fail(e),
     };
-    let opts = Options { config, steps, batch, lr, dir: out.to_path_buf(), checkpoint_every, seed: 13, curriculum, input_noise, velocity_weight, foot_weight, contact_weight };
+    let opts = Options {
+        config,
+        steps,
+        batch,
+        lr,
+        dir: out.to_path_buf(),
+        checkpoint_every,
+        seed: 13,
+        curriculum,
+        input_noise,
+        velocity_weight,
+        foot_weight,
+        contact_weight,
+    };
     match Trainer::new(&opts, &ds) {
         Ok(t) => drive(&mut TransNetRun(t, &ds), steps, checkpoint_every, out),
         Err(e) => fail(e),
