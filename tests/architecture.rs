@@ -126,6 +126,8 @@ fn stages_do_not_reach_into_later_ones() {
     }
     // Inverse kinematics runs on a trained prior; it does not train one.
     assert_none("ik", &["crate::train", "crate::engine", "crate::cli", "crate::lang"]);
+    // The engine runs trained networks on a plan; it neither trains them nor reads scripts.
+    assert_none("engine", &["crate::train", "crate::lang", "crate::cli"]);
     // Only the command line knows the command line.
     for module in ["data", "engine", "train", "eval", "ik", "nets"] {
         assert_none(module, &["crate::cli"]);

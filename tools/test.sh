@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The project's test command (README): sets up what the tests need on a fresh machine, then
-# checks formatting and clippy, then runs the whole suite in release mode (a debug build of the later neural stages is ~50×
-# slower). Needs: a Rust toolchain, Python 3 with venv, and access to crates.io and PyPI.
+# checks formatting and clippy, then runs the whole suite in release mode (a debug build of
+# the later neural stages is ~50x slower). Needs: a Rust toolchain, Python 3 with venv, and
+# access to crates.io and PyPI.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 

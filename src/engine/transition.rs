@@ -6,9 +6,10 @@
 use crate::motion::Motion;
 use crate::motion::canonical::Canonical;
 use crate::motion::features::{FEATURES, decode_frame, encode_frame};
+use crate::nets::loader;
 use crate::nets::transnet::{TransNet, TransNetConfig};
-use candle_core::{DType, Device, Result, Tensor};
-use candle_nn::{VarBuilder, VarMap};
+use candle_core::{Device, Result, Tensor};
+use candle_nn::VarMap;
 use glam::{Quat, Vec3};
 use std::path::Path;
 
@@ -34,16 +35,9 @@ pub struct TransModel {
 impl TransModel {
     /// A training checkpoint (`choreo train transnet --out DIR`).
     pub fn load(dir: &Path) -> Result<TransModel> {
-        let state: crate::train::transnet::State =
-            serde_json::from_str(&std::fs::read_to_string(dir.join("state.json"))?)
-                .map_err(|e| candle_core::Error::Msg(e.to_string()))?;
-        let device = Device::Cpu;
-        let mut varmap = VarMap::new();
-        let net =
-            TransNet::new(state.config, VarBuilder::from_varmap(&varmap, DType::F32, &device))?;
-        varmap.load(dir.join("model.safetensors"))?;
-        let (mean, std) = crate::nets::card::checkpoint_stats(dir)?;
-        Ok(TransModel { net, mean, std, device })
+        let mut w = loader::checkpoint::<TransNet>(dir)?;
+        let (mean, std) = loader::stats(&mut w.extra)?;
+        Ok(TransModel { net: w.net, mean, std, device: Device::Cpu })
     }
 
     /// The weights that ship in the binary (`assets/models/transnet.safetensors`, described by
@@ -54,11 +48,9 @@ impl TransModel {
 
     /// The shipped format: the network's tensors plus `stats.mean` and `stats.std`.
     pub fn from_bytes(config: TransNetConfig, bytes: &[u8]) -> Result<TransModel> {
-        let device = Device::Cpu;
-        let mut tensors = candle_core::safetensors::load_buffer(bytes, &device)?;
-        let (mean, std) = crate::nets::card::take_stats(&mut tensors)?;
-        let net = TransNet::new(config, VarBuilder::from_tensors(tensors, DType::F32, &device))?;
-        Ok(TransModel { net, mean, std, device })
+        let mut w = loader::shipped::<TransNet>(config, bytes, &["stats.mean", "stats.std"])?;
+        let (mean, std) = loader::stats(&mut w.extra)?;
+        Ok(TransModel { net: w.net, mean, std, device: Device::Cpu })
     }
 
     /// Random weights, always the same ones (tests, benchmarks).

@@ -13,9 +13,10 @@ use crate::motion::Motion;
 use crate::motion::canonical::Canonical;
 use crate::motion::features::{FEATURES, decode_frame, encode_frame};
 use crate::nav::Goal;
+use crate::nets::loader;
 use crate::nets::walknet::{WalkNet, WalkNetConfig};
-use candle_core::{DType, Device, Result, Tensor};
-use candle_nn::{VarBuilder, VarMap};
+use candle_core::{Device, Result, Tensor};
+use candle_nn::VarMap;
 use std::path::Path;
 
 #[derive(Clone, Copy, Debug, serde::Serialize, serde::Deserialize, PartialEq)]
@@ -105,16 +106,9 @@ pub struct WalkModel {
 impl WalkModel {
     /// From a training checkpoint folder (`model.safetensors`, `stats.safetensors`, `state.json`).
     pub fn load(dir: &Path) -> Result<WalkModel> {
-        let state: crate::train::walknet::State =
-            serde_json::from_str(&std::fs::read_to_string(dir.join("state.json"))?)
-                .map_err(|e| candle_core::Error::Msg(e.to_string()))?;
-        let device = Device::Cpu;
-        let mut varmap = VarMap::new();
-        let net =
-            WalkNet::new(state.config, VarBuilder::from_varmap(&varmap, DType::F32, &device))?;
-        varmap.load(dir.join("model.safetensors"))?;
-        let (mean, std) = crate::nets::card::checkpoint_stats(dir)?;
-        Ok(WalkModel { net, mean, std, device })
+        let mut w = loader::checkpoint::<WalkNet>(dir)?;
+        let (mean, std) = loader::stats(&mut w.extra)?;
+        Ok(WalkModel { net: w.net, mean, std, device: Device::Cpu })
     }
 
     /// The weights that ship in the binary (`assets/models/walknet.safetensors`, described by
@@ -126,11 +120,9 @@ impl WalkModel {
 
     /// A shipped-format model: the network's tensors plus `stats.mean` and `stats.std`.
     pub fn from_bytes(config: WalkNetConfig, bytes: &[u8]) -> Result<WalkModel> {
-        let device = Device::Cpu;
-        let mut tensors = candle_core::safetensors::load_buffer(bytes, &device)?;
-        let (mean, std) = crate::nets::card::take_stats(&mut tensors)?;
-        let net = WalkNet::new(config, VarBuilder::from_tensors(tensors, DType::F32, &device))?;
-        Ok(WalkModel { net, mean, std, device })
+        let mut w = loader::shipped::<WalkNet>(config, bytes, &["stats.mean", "stats.std"])?;
+        let (mean, std) = loader::stats(&mut w.extra)?;
+        Ok(WalkModel { net: w.net, mean, std, device: Device::Cpu })
     }
 
     /// A model with fresh weights (always the same ones) and unit statistics (tests).

@@ -3,9 +3,9 @@
 //! solution from a natural one.
 
 use crate::body::limits::JointRanges;
+use crate::nets::loader;
 use crate::nets::prior::{PosePrior, PriorConfig};
-use candle_core::{DType, Device, Result, Tensor};
-use candle_nn::{VarBuilder, VarMap};
+use candle_core::{Device, Result, Tensor};
 use std::path::Path;
 
 const SHIPPED_WEIGHTS: &[u8] = include_bytes!("../../assets/models/prior.safetensors");
@@ -43,33 +43,19 @@ impl Prior {
 
     /// The shipped format: the network's tensors plus `ranges` (see [`JointRanges::to_vec`]).
     pub fn from_bytes(config: PriorConfig, bytes: &[u8]) -> Result<Prior> {
-        let device = Device::Cpu;
-        let mut tensors = candle_core::safetensors::load_buffer(bytes, &device)?;
-        let ranges = tensors
+        let mut w = loader::shipped::<PosePrior>(config, bytes, &["ranges"])?;
+        let ranges = w
+            .extra
             .remove("ranges")
             .ok_or_else(|| candle_core::Error::Msg("no `ranges` in the weights".into()))?;
         let ranges = JointRanges::from_slice(&ranges.to_vec1::<f32>()?)
             .ok_or_else(|| candle_core::Error::Msg("`ranges` has the wrong size".into()))?;
-        let net = PosePrior::new(config, VarBuilder::from_tensors(tensors, DType::F32, &device))?;
-        Ok(Prior { net, ranges, device })
+        Ok(Prior { net: w.net, ranges, device: Device::Cpu })
     }
 
     /// A training checkpoint, with ranges measured elsewhere.
     pub fn load(dir: &Path, ranges: JointRanges) -> Result<Prior> {
-        /// The part of a training run's `state.json` that says what network it trains.
-        #[derive(serde::Deserialize)]
-        struct Trained {
-            config: PriorConfig,
-        }
-        let state: Trained =
-            serde_json::from_str(&std::fs::read_to_string(dir.join("state.json"))?)
-                .map_err(|e| candle_core::Error::Msg(e.to_string()))?;
-        let device = Device::Cpu;
-        let mut varmap = VarMap::new();
-        let net =
-            PosePrior::new(state.config, VarBuilder::from_varmap(&varmap, DType::F32, &device))?;
-        varmap.load(dir.join("model.safetensors"))?;
-        Ok(Prior { net, ranges, device })
+        Ok(Prior { net: loader::checkpoint::<PosePrior>(dir)?.net, ranges, device: Device::Cpu })
     }
 
     /// A checkpoint and ranges in the shipped format.

@@ -7,6 +7,7 @@ pub mod adam;
 pub mod card;
 pub mod fk;
 pub mod layers;
+pub mod loader;
 pub mod prior;
 pub mod rotation;
 pub mod seeded;
