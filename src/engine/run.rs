@@ -25,6 +25,8 @@ pub enum EngineError {
     Stuck { line: usize, goal: usize, goals: usize },
     #[error("{0}")]
     Net(#[from] candle_core::Error),
+    #[error("{0}")]
+    Model(#[from] crate::nets::error::ModelError),
 }
 
 /// The motion of a plan, and which frames animate which statement.

@@ -6,6 +6,7 @@
 use crate::motion::Motion;
 use crate::motion::canonical::Canonical;
 use crate::motion::features::{FEATURES, decode_frame, encode_frame};
+use crate::nets::error::ModelError;
 use crate::nets::loader;
 use crate::nets::transnet::{TransNet, TransNetConfig};
 use candle_core::{Device, Result, Tensor};
@@ -20,7 +21,7 @@ const SHIPPED_CARD: &str = include_str!("../../assets/models/transnet.ron");
 pub type TransCard = crate::nets::card::Card<TransNetConfig>;
 
 impl TransCard {
-    pub fn shipped() -> Result<TransCard> {
+    pub fn shipped() -> std::result::Result<TransCard, ModelError> {
         TransCard::parse("assets/models/transnet.ron", SHIPPED_CARD)
     }
 }
@@ -34,7 +35,7 @@ pub struct TransModel {
 
 impl TransModel {
     /// A training checkpoint (`choreo train transnet --out DIR`).
-    pub fn load(dir: &Path) -> Result<TransModel> {
+    pub fn load(dir: &Path) -> std::result::Result<TransModel, ModelError> {
         let mut w = loader::checkpoint::<TransNet>(dir)?;
         let (mean, std) = loader::stats(&mut w.extra)?;
         Ok(TransModel { net: w.net, mean, std, device: Device::Cpu })
@@ -42,19 +43,22 @@ impl TransModel {
 
     /// The weights that ship in the binary (`assets/models/transnet.safetensors`, described by
     /// `transnet.ron`; trained on Bandai, HDM05 and CMU data, CC BY-NC 4.0).
-    pub fn shipped() -> Result<TransModel> {
+    pub fn shipped() -> std::result::Result<TransModel, ModelError> {
         Self::from_bytes(TransCard::shipped()?.config, SHIPPED_WEIGHTS)
     }
 
     /// The shipped format: the network's tensors plus `stats.mean` and `stats.std`.
-    pub fn from_bytes(config: TransNetConfig, bytes: &[u8]) -> Result<TransModel> {
+    pub fn from_bytes(
+        config: TransNetConfig,
+        bytes: &[u8],
+    ) -> std::result::Result<TransModel, ModelError> {
         let mut w = loader::shipped::<TransNet>(config, bytes, &["stats.mean", "stats.std"])?;
         let (mean, std) = loader::stats(&mut w.extra)?;
         Ok(TransModel { net: w.net, mean, std, device: Device::Cpu })
     }
 
     /// Random weights, always the same ones (tests, benchmarks).
-    pub fn untrained(config: TransNetConfig) -> Result<TransModel> {
+    pub fn untrained(config: TransNetConfig) -> std::result::Result<TransModel, ModelError> {
         let device = Device::Cpu;
         let varmap = VarMap::new();
         let net = TransNet::new(config, crate::nets::seeded::var_builder(&varmap, 1, &device))?;

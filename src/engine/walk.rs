@@ -13,6 +13,7 @@ use crate::motion::Motion;
 use crate::motion::canonical::Canonical;
 use crate::motion::features::{FEATURES, decode_frame, encode_frame};
 use crate::nav::Goal;
+use crate::nets::error::ModelError;
 use crate::nets::loader;
 use crate::nets::walknet::{WalkNet, WalkNetConfig};
 use candle_core::{Device, Result, Tensor};
@@ -91,7 +92,7 @@ const SHIPPED_CARD: &str = include_str!("../../assets/models/walknet.ron");
 pub type ModelCard = crate::nets::card::Card<WalkNetConfig>;
 
 impl ModelCard {
-    pub fn shipped() -> Result<ModelCard> {
+    pub fn shipped() -> std::result::Result<ModelCard, ModelError> {
         ModelCard::parse("assets/models/walknet.ron", SHIPPED_CARD)
     }
 }
@@ -105,7 +106,7 @@ pub struct WalkModel {
 
 impl WalkModel {
     /// From a training checkpoint folder (`model.safetensors`, `stats.safetensors`, `state.json`).
-    pub fn load(dir: &Path) -> Result<WalkModel> {
+    pub fn load(dir: &Path) -> std::result::Result<WalkModel, ModelError> {
         let mut w = loader::checkpoint::<WalkNet>(dir)?;
         let (mean, std) = loader::stats(&mut w.extra)?;
         Ok(WalkModel { net: w.net, mean, std, device: Device::Cpu })
@@ -113,20 +114,23 @@ impl WalkModel {
 
     /// The weights that ship in the binary (`assets/models/walknet.safetensors`, described by
     /// `walknet.ron`; trained on Bandai data, CC BY-NC 4.0).
-    pub fn shipped() -> Result<WalkModel> {
+    pub fn shipped() -> std::result::Result<WalkModel, ModelError> {
         let card = ModelCard::shipped()?;
         Self::from_bytes(card.config, SHIPPED_WEIGHTS)
     }
 
     /// A shipped-format model: the network's tensors plus `stats.mean` and `stats.std`.
-    pub fn from_bytes(config: WalkNetConfig, bytes: &[u8]) -> Result<WalkModel> {
+    pub fn from_bytes(
+        config: WalkNetConfig,
+        bytes: &[u8],
+    ) -> std::result::Result<WalkModel, ModelError> {
         let mut w = loader::shipped::<WalkNet>(config, bytes, &["stats.mean", "stats.std"])?;
         let (mean, std) = loader::stats(&mut w.extra)?;
         Ok(WalkModel { net: w.net, mean, std, device: Device::Cpu })
     }
 
     /// A model with fresh weights (always the same ones) and unit statistics (tests).
-    pub fn untrained(config: WalkNetConfig) -> Result<WalkModel> {
+    pub fn untrained(config: WalkNetConfig) -> std::result::Result<WalkModel, ModelError> {
         let device = Device::Cpu;
         let varmap = VarMap::new();
         let net = WalkNet::new(config, crate::nets::seeded::var_builder(&varmap, 1, &device))?;

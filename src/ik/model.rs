@@ -3,6 +3,7 @@
 //! solution from a natural one.
 
 use crate::body::limits::JointRanges;
+use crate::nets::error::ModelError;
 use crate::nets::loader;
 use crate::nets::prior::{PosePrior, PriorConfig};
 use candle_core::{Device, Result, Tensor};
@@ -16,7 +17,7 @@ const SHIPPED_CARD: &str = include_str!("../../assets/models/prior.ron");
 pub type PriorCard = crate::nets::card::Card<PriorConfig>;
 
 impl PriorCard {
-    pub fn shipped() -> Result<PriorCard> {
+    pub fn shipped() -> std::result::Result<PriorCard, ModelError> {
         PriorCard::parse("assets/models/prior.ron", SHIPPED_CARD)
     }
 }
@@ -29,7 +30,7 @@ pub struct Prior {
 
 impl Prior {
     /// The weights in the binary, loaded once.
-    pub fn shipped() -> Result<&'static Prior> {
+    pub fn shipped() -> std::result::Result<&'static Prior, ModelError> {
         static P: std::sync::OnceLock<std::result::Result<Prior, String>> =
             std::sync::OnceLock::new();
         P.get_or_init(|| {
@@ -38,23 +39,24 @@ impl Prior {
                 .map_err(|e| e.to_string())
         })
         .as_ref()
-        .map_err(|e| candle_core::Error::Msg(format!("the shipped pose prior: {e}")))
+        .map_err(|e| ModelError::File {
+            file: "assets/models/prior.safetensors".into(),
+            message: e.clone(),
+        })
     }
 
     /// The shipped format: the network's tensors plus `ranges` (see [`JointRanges::to_vec`]).
-    pub fn from_bytes(config: PriorConfig, bytes: &[u8]) -> Result<Prior> {
+    pub fn from_bytes(config: PriorConfig, bytes: &[u8]) -> std::result::Result<Prior, ModelError> {
         let mut w = loader::shipped::<PosePrior>(config, bytes, &["ranges"])?;
-        let ranges = w
-            .extra
-            .remove("ranges")
-            .ok_or_else(|| candle_core::Error::Msg("no `ranges` in the weights".into()))?;
+        let ranges =
+            w.extra.remove("ranges").ok_or_else(|| ModelError::Missing("ranges".into()))?;
         let ranges = JointRanges::from_slice(&ranges.to_vec1::<f32>()?)
-            .ok_or_else(|| candle_core::Error::Msg("`ranges` has the wrong size".into()))?;
+            .ok_or_else(|| ModelError::WrongSize("ranges".into()))?;
         Ok(Prior { net: w.net, ranges, device: Device::Cpu })
     }
 
     /// A training checkpoint, with ranges measured elsewhere.
-    pub fn load(dir: &Path, ranges: JointRanges) -> Result<Prior> {
+    pub fn load(dir: &Path, ranges: JointRanges) -> std::result::Result<Prior, ModelError> {
         Ok(Prior { net: loader::checkpoint::<PosePrior>(dir)?.net, ranges, device: Device::Cpu })
     }
 

@@ -5,6 +5,7 @@
 //! trained, on what data under which licence, and what it measures. Both are embedded in the
 //! binary, so the card travels with the weights it describes.
 
+use super::error::ModelError;
 use candle_core::{Device, Result, Tensor};
 use std::collections::{BTreeMap, HashMap};
 use std::path::Path;
@@ -23,8 +24,9 @@ pub struct Card<C> {
 
 impl<C: serde::de::DeserializeOwned> Card<C> {
     /// A card's text; `file` names it in the error.
-    pub fn parse(file: &str, text: &str) -> Result<Card<C>> {
-        ron::from_str(text).map_err(|e| candle_core::Error::Msg(format!("{file}: {e}")))
+    pub fn parse(file: &str, text: &str) -> std::result::Result<Card<C>, ModelError> {
+        ron::from_str(text)
+            .map_err(|e| ModelError::File { file: file.to_string(), message: e.to_string() })
     }
 }
 
@@ -68,12 +70,14 @@ pub fn checkpoint_stats(dir: &Path) -> Result<(Vec<f32>, Vec<f32>)> {
 }
 
 /// Takes the statistics out of shipped tensors, leaving the network's.
-pub fn take_stats(tensors: &mut HashMap<String, Tensor>) -> Result<(Vec<f32>, Vec<f32>)> {
+pub fn take_stats(
+    tensors: &mut HashMap<String, Tensor>,
+) -> std::result::Result<(Vec<f32>, Vec<f32>), ModelError> {
     let mut take = |name: &str| {
         tensors
             .remove(name)
-            .ok_or_else(|| candle_core::Error::Msg(format!("no {name} in the weights")))
-            .and_then(|t| t.to_vec1::<f32>())
+            .ok_or_else(|| ModelError::Missing(name.to_string()))
+            .and_then(|t| t.to_vec1::<f32>().map_err(ModelError::from))
     };
     Ok((take("stats.mean")?, take("stats.std")?))
 }

@@ -4,10 +4,11 @@
 //! What ships beside a network's own tensors (normalization statistics, the prior's joint
 //! ranges) comes back as `extra`, by name.
 
+use super::error::ModelError;
 use super::prior::{PosePrior, PriorConfig};
 use super::transnet::{TransNet, TransNetConfig};
 use super::walknet::{WalkNet, WalkNetConfig};
-use candle_core::{DType, Device, Result, Tensor};
+use candle_core::{DType, Device, Tensor};
 use candle_nn::{VarBuilder, VarMap};
 use std::collections::HashMap;
 use std::path::Path;
@@ -15,26 +16,26 @@ use std::path::Path;
 /// A network that can be built from its config and a variable builder.
 pub trait Network: Sized {
     type Config: serde::de::DeserializeOwned;
-    fn build(config: Self::Config, vb: VarBuilder) -> Result<Self>;
+    fn build(config: Self::Config, vb: VarBuilder) -> candle_core::Result<Self>;
 }
 
 impl Network for WalkNet {
     type Config = WalkNetConfig;
-    fn build(config: WalkNetConfig, vb: VarBuilder) -> Result<Self> {
+    fn build(config: WalkNetConfig, vb: VarBuilder) -> candle_core::Result<Self> {
         WalkNet::new(config, vb)
     }
 }
 
 impl Network for TransNet {
     type Config = TransNetConfig;
-    fn build(config: TransNetConfig, vb: VarBuilder) -> Result<Self> {
+    fn build(config: TransNetConfig, vb: VarBuilder) -> candle_core::Result<Self> {
         TransNet::new(config, vb)
     }
 }
 
 impl Network for PosePrior {
     type Config = PriorConfig;
-    fn build(config: PriorConfig, vb: VarBuilder) -> Result<Self> {
+    fn build(config: PriorConfig, vb: VarBuilder) -> candle_core::Result<Self> {
         PosePrior::new(config, vb)
     }
 }
@@ -48,7 +49,11 @@ pub struct Loaded<N> {
 
 /// The shipped form: `bytes` (a safetensors file) holds the network's tensors and the `extra`
 /// ones, which are taken out before the network is built.
-pub fn shipped<N: Network>(config: N::Config, bytes: &[u8], extra: &[&str]) -> Result<Loaded<N>> {
+pub fn shipped<N: Network>(
+    config: N::Config,
+    bytes: &[u8],
+    extra: &[&str],
+) -> Result<Loaded<N>, ModelError> {
     let device = Device::Cpu;
     let mut tensors = candle_core::safetensors::load_buffer(bytes, &device)?;
     let extra = extra.iter().filter_map(|name| tensors.remove_entry(*name)).collect();
@@ -59,15 +64,16 @@ pub fn shipped<N: Network>(config: N::Config, bytes: &[u8], extra: &[&str]) -> R
 /// A training checkpoint folder: the config from `state.json`, the weights from
 /// `model.safetensors`, and `stats.safetensors`'s `mean` and `std`, where there is one, as
 /// `stats.mean` and `stats.std`.
-pub fn checkpoint<N: Network>(dir: &Path) -> Result<Loaded<N>> {
+pub fn checkpoint<N: Network>(dir: &Path) -> Result<Loaded<N>, ModelError> {
     /// The part of a training run's `state.json` that says what network it trains.
     #[derive(serde::Deserialize)]
     struct Trained<C> {
         config: C,
     }
     let path = dir.join("state.json");
-    let state: Trained<N::Config> = serde_json::from_str(&std::fs::read_to_string(&path)?)
-        .map_err(|e| candle_core::Error::Msg(format!("{}: {e}", path.display())))?;
+    let file = |message: String| ModelError::File { file: path.display().to_string(), message };
+    let text = std::fs::read_to_string(&path).map_err(|e| file(e.to_string()))?;
+    let state: Trained<N::Config> = serde_json::from_str(&text).map_err(|e| file(e.to_string()))?;
     let device = Device::Cpu;
     let mut varmap = VarMap::new();
     let net = N::build(state.config, VarBuilder::from_varmap(&varmap, DType::F32, &device))?;
@@ -86,6 +92,6 @@ pub fn checkpoint<N: Network>(dir: &Path) -> Result<Loaded<N>> {
 }
 
 /// The normalization statistics that came with a network (`stats.mean`, `stats.std`).
-pub fn stats(extra: &mut HashMap<String, Tensor>) -> Result<(Vec<f32>, Vec<f32>)> {
+pub fn stats(extra: &mut HashMap<String, Tensor>) -> Result<(Vec<f32>, Vec<f32>), ModelError> {
     super::card::take_stats(extra)
 }
