@@ -237,3 +237,55 @@ fn eval_runs_a_walk_script_and_measures_it_against_its_plan() {
     assert!(raw.status.success(), "{}", text(&raw.stderr));
     assert!(text(&raw.stdout).contains("foot skate (toe vertex)"));
 }
+
+#[test]
+fn check_without_anchors_skips_the_poses_and_plan_without_anchors_has_none() {
+    // The same script as above: only the anchor stage refuses it.
+    let script = temp("reach_floor_no_anchors.choreo");
+    std::fs::write(&script, "pose at (3.0, -0.5) {\n  pelvis: here + (0, 0.90, 0)\n  right_hand: here + (-0.1, 0, 0.3)\n  left_foot: here + (0.11, 0, 0)\n  right_foot: here + (-0.11, 0, 0)\n}\n").unwrap();
+    let with = choreo(&["check", script.to_str().unwrap()]);
+    assert_eq!(with.status.code(), Some(1), "{}", text(&with.stderr));
+    let without = choreo(&["check", "--no-anchors", script.to_str().unwrap()]);
+    assert!(without.status.success(), "{}", text(&without.stderr));
+    let plan = choreo(&["plan", "--no-anchors", "scripts/demo.choreo"]);
+    assert!(plan.status.success(), "{}", text(&plan.stderr));
+    let ron = text(&plan.stdout);
+    assert!(ron.contains("anchor: None") && !ron.contains("anchor: Some"), "{ron}");
+}
+
+#[test]
+fn engine_prints_the_parameters_an_engine_file_and_flags_give() {
+    let file = temp("engine.ron");
+    std::fs::write(&file, "(passes: (sidestep: None), walk: (lookahead: 1.2))").unwrap();
+    let out = choreo(&["engine", "--engine", file.to_str().unwrap(), "--no-swing-lift"]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let printed = text(&out.stdout);
+    let params: choreo::engine::run::EngineParams = ron::from_str(&printed).unwrap();
+    assert_eq!(params.walk.lookahead, 1.2);
+    assert_eq!(params.passes.sidestep, None);
+    assert!(!params.passes.foot_lock.unwrap().swing_lift);
+    // What is not named keeps its default.
+    let defaults = choreo::engine::run::EngineParams::default();
+    assert_eq!(params.passes.smoothing, defaults.passes.smoothing);
+    assert_eq!(params.walk.switch_radius, defaults.walk.switch_radius);
+}
+
+#[test]
+fn a_misspelt_engine_file_is_an_error_naming_the_file_and_the_field_before_any_work() {
+    let file = temp("misspelt.ron");
+    std::fs::write(&file, "(passes: (sidstep: None))").unwrap();
+    let target = temp("misspelt.usda");
+    let out = choreo(&[
+        "run",
+        "scripts/demo.choreo",
+        "--engine",
+        file.to_str().unwrap(),
+        "-o",
+        target.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = text(&out.stderr);
+    assert!(err.contains("misspelt.ron") && err.contains("sidstep"), "{err}");
+    assert!(!err.contains("compiled:"), "the script was compiled first: {err}");
+    assert!(!target.exists());
+}

@@ -44,6 +44,8 @@ enum Command {
     /// Measure a motion file (.usda written by choreo, or any clip `convert` reads): foot
     /// skate, jitter; with --scene, frames inside geometry.
     Eval(cmd::eval::Args),
+    /// Print the engine's parameters as RON (the defaults, or --engine and flags applied).
+    Engine(cmd::engine::Args),
     /// Motion data: `choreo data report [DIR]` retargets every clip and measures it.
     Data {
         #[command(subcommand)]
@@ -70,6 +72,7 @@ pub fn main() -> ExitCode {
         Command::Run(a) => cmd::run::run(a),
         Command::Convert(a) => cmd::convert::run(a),
         Command::Eval(a) => cmd::eval::run(a),
+        Command::Engine(a) => cmd::engine::run(a),
         Command::Data { command } => cmd::data::run(command),
         Command::Bench { what } => cmd::bench::run(what),
         Command::Train { net } => cmd::train::run(net),

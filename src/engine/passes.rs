@@ -167,3 +167,26 @@ impl Passes {
 pub fn apply(motion: Motion, cx: &Context, passes: &Passes) -> Motion {
     passes.pipeline().into_iter().fold(motion, |m, pass| pass.apply(m, cx))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_pipeline_runs_its_passes_in_order_and_none_leaves_one_out() {
+        let names: Vec<&str> = Passes::default().pipeline().iter().map(|p| p.name()).collect();
+        assert_eq!(names, ["smoothing", "sidestep", "foot_lock", "arm_clearance"]);
+        assert!(Passes::NONE.pipeline().is_empty());
+        let some = Passes { sidestep: None, ..Passes::default() };
+        let names: Vec<&str> = some.pipeline().iter().map(|p| p.name()).collect();
+        assert_eq!(names, ["smoothing", "foot_lock", "arm_clearance"]);
+    }
+
+    #[test]
+    fn with_no_pass_the_motion_is_the_networks() {
+        let m = crate::engine::walk::seed_walk();
+        let cx =
+            Context { lead_in: &m, floor: 0.0, obstacles: None, held: &[], engine_placed: &[] };
+        assert_eq!(apply(m.clone(), &cx, &Passes::NONE), m);
+    }
+}

@@ -5,6 +5,7 @@ pub mod bench;
 pub mod check;
 pub mod convert;
 pub mod data;
+pub mod engine;
 pub mod eval;
 pub mod plan;
 pub mod run;
