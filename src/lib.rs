@@ -1,9 +1,10 @@
 //! choreo: a declarative language for human motion in 3D scenes.
 //!
-//! Data flows one way: `lang` (text → AST → [`plan::Plan`], resolving names against a
-//! [`scene::Scene`], planning walks with [`nav`] and solving anchor poses with [`ik`]) → engine
-//! → motion → export. Each module
-//! owns one step; see `docs/architecture.md`.
+//! Data flows one way, one stage per module: [`lang`] (text → AST → [`plan::Plan`], resolving
+//! names against a [`scene::Scene`] and planning walks with [`nav`]) → [`anchors`] (each action's
+//! anchor pose, by a [`anchors::PoseSolver`] such as [`ik::AnchorSolver`]) → [`engine`] (the
+//! networks of [`nets`], then one pipeline of passes) → [`export`] (USD, BVH, npz, HTML). The
+//! front end knows no network. See `docs/architecture.md`.
 
 pub mod anchors;
 pub mod body;

@@ -250,7 +250,9 @@ fn check_without_anchors_skips_the_poses_and_plan_without_anchors_has_none() {
     let plan = choreo(&["plan", "--no-anchors", "scripts/demo.choreo"]);
     assert!(plan.status.success(), "{}", text(&plan.stderr));
     let ron = text(&plan.stdout);
-    assert!(ron.contains("anchor: None") && !ron.contains("anchor: Some"), "{ron}");
+    assert!(ron.contains("keypoints") && !ron.contains("anchor"), "{ron}");
+    let anchored = text(&choreo(&["plan", "scripts/demo.choreo"]).stdout);
+    assert!(anchored.contains("anchor: Some"), "{anchored}");
 }
 
 #[test]

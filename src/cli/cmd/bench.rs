@@ -91,7 +91,7 @@ fn walknet(checkpoint: Option<&Path>, size: Option<Size>, seconds: f32) -> ExitC
     let per = total / frames as f64;
     let flops = model.net.config.flops();
     outln!(
-        "WalkNet {:?}: {frames} frames ({:.1} s of motion) in {total:.2} s (median of 3; the network {net:.2} s, smoothing and foot contacts the rest): {:.2} ms/frame, real-time ×{:.1}; {:.1} MFLOP per call ({:.2} GFLOP/s)",
+        "WalkNet {:?}: {frames} frames ({:.1} s of motion) in {total:.2} s (median of 3; the network {net:.2} s, the passes the rest): {:.2} ms/frame, real-time ×{:.1}; {:.1} MFLOP per call ({:.2} GFLOP/s)",
         model.net.config,
         frames as f64 / 30.0,
         per * 1e3,
