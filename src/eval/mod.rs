@@ -1,7 +1,9 @@
 //! Metrics of motion (paper §4.3 and beyond): foot skate on the right-toe vertex of the skinned
 //! mesh and on the toe joint (`skate`), final goal error, deviation from the planned path,
-//! frames where the body is inside scene geometry, and jitter.
+//! frames where the body is inside scene geometry, jitter, and how much the motion moves like
+//! real mocap frame to frame (`naturalness`).
 
+pub mod naturalness;
 pub mod skate;
 
 use crate::body::Skeleton;
@@ -28,6 +30,8 @@ pub struct Metrics {
     pub penetrating_frames: Option<usize>,
     /// Mean jerk of the joints, m/s³.
     pub jitter: f32,
+    /// Pelvis surge, the fastest joint per frame, jerk.
+    pub naturalness: naturalness::Naturalness,
 }
 
 /// The mesh vertex used for foot skate: the right foot's toe tip.
@@ -103,6 +107,7 @@ pub fn evaluate(
         path_deviation_max: dev_max,
         penetrating_frames: penetrating,
         jitter: if n > 0 { (jerk / n as f64) as f32 } else { 0.0 },
+        naturalness: naturalness::naturalness(m),
     }
 }
 
@@ -120,6 +125,6 @@ impl Metrics {
             opt(self.path_deviation_max, "m"),
             self.penetrating_frames.map_or("—".into(), |n| n.to_string()),
             self.jitter
-        )
+        ) + &self.naturalness.table()
     }
 }

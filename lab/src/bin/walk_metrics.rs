@@ -255,7 +255,7 @@ fn summary(name: &str, rows: &[Row]) {
     let mean = |f: &dyn Fn(&Metrics) -> f32| rows.iter().map(|r| f(&r.m)).sum::<f32>() / n;
     let max = |f: &dyn Fn(&Metrics) -> f32| rows.iter().map(|r| f(&r.m)).fold(0.0, f32::max);
     println!(
-        "| {name} | {} | {:.0} m | {:.2} m/s | {}/{} | {:.2} | {:.2} | {:.3} / {:.3} | {:.2} / {:.2} | {} | {:.0} |",
+        "| {name} | {} | {:.0} m | {:.2} m/s | {}/{} | {:.2} | {:.2} | {:.3} / {:.3} | {:.2} / {:.2} | {} | {:.0} | {:.2} / {:.2} | {:.1} | {} |",
         rows.len(),
         rows.iter().map(|r| r.length).sum::<f32>(),
         rows.iter().map(|r| r.length).sum::<f32>() / rows.iter().map(|r| r.seconds).sum::<f32>(),
@@ -269,6 +269,10 @@ fn summary(name: &str, rows: &[Row]) {
         max(&|m| m.path_deviation_max.unwrap_or(f32::NAN)),
         rows.iter().map(|r| r.m.penetrating_frames.unwrap_or(0)).sum::<usize>(),
         mean(&|m| m.jitter),
+        mean(&|m| m.naturalness.pelvis_surge.unwrap_or(f32::NAN)),
+        max(&|m| m.naturalness.pelvis_surge.unwrap_or(f32::NAN)),
+        max(&|m| m.naturalness.fastest_joint),
+        rows.iter().map(|r| r.m.naturalness.frames_over_pop_speed).sum::<usize>(),
     );
 }
 
@@ -517,9 +521,9 @@ fn main() {
     let a = scene_walks(&model, "house", &house, paths, &mut rng);
     let b = scene_walks(&model, "hall", &hall, paths, &mut rng);
     println!(
-        "\n| scene | paths | length | speed | reached | skate vertex cm/f | skate joint cm/f | final error m mean / max | deviation m mean / max | frames in furniture | jitter m/s³ |"
+        "\n| scene | paths | length | speed | reached | skate vertex cm/f | skate joint cm/f | final error m mean / max | deviation m mean / max | frames in furniture | jitter m/s³ | pelvis surge mean / max | fastest joint m/s | frames over 7 m/s |"
     );
-    println!("|---|---|---|---|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     summary("small house", &a);
     summary("generated hall", &b);
     if loop_m > 0.0 {

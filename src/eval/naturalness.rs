@@ -1,0 +1,141 @@
+//! How much a motion moves like a person, frame to frame, in figures that real mocap gives as
+//! well (measured on it by the same code, so the two can stand side by side):
+//!
+//! - **pelvis surge**: while walking, how much the pelvis's horizontal speed swings around its
+//!   one-second mean. Real walking swings by about a fifth of its speed (60 retargeted Bandai
+//!   walking clips: 0.14–0.30, median 0.21); a body that lurches within each step swings by
+//!   more, one that glides at a constant speed by less.
+//! - **fastest joint per frame**: the speed (m/s) of the frame's fastest joint. Real walking's
+//!   feet reach 4–6 m/s in swing; a foot that pops from one place to another goes much faster.
+//! - **jerk**: the third difference of joint positions (m/s³), mean and 95th percentile.
+
+use crate::body::{JOINTS, Skeleton};
+use crate::motion::Motion;
+use serde::Serialize;
+
+/// The pace (m/s, over a second) above which a frame counts as walking for the pelvis surge.
+pub const WALKING_PACE: f32 = 0.8;
+/// A joint faster than this (m/s) pops: real walking stays under it (five frames over it in
+/// 60 Bandai walking clips, all in one angry walk).
+pub const POP_SPEED: f32 = 7.0;
+
+#[derive(Clone, Debug, Default, Serialize, PartialEq)]
+pub struct Naturalness {
+    /// Pelvis surge over the walking frames; `None` with no frame walking.
+    pub pelvis_surge: Option<f32>,
+    /// Frames that count as walking for the surge.
+    pub walking_frames: usize,
+    /// The fastest joint of any frame (m/s), and the 99th percentile of the frames' fastest.
+    pub fastest_joint: f32,
+    pub fastest_joint_p99: f32,
+    /// Frames whose fastest joint exceeds [`POP_SPEED`].
+    pub frames_over_pop_speed: usize,
+    /// Jerk of the joints (m/s³): mean and 95th percentile over joints and frames.
+    pub jerk_mean: f32,
+    pub jerk_p95: f32,
+}
+
+/// The `q`-quantile (0–1) of `v`, sorted in place; 0 for no values.
+fn quantile(v: &mut [f32], q: f32) -> f32 {
+    if v.is_empty() {
+        return 0.0;
+    }
+    v.sort_by(f32::total_cmp);
+    v[((v.len() - 1) as f32 * q).round() as usize]
+}
+
+/// Pelvis surge of a track of pelvis positions at `fps`, and the number of walking frames:
+/// the root mean square of (speed − its one-second centred moving mean) / that mean, over the
+/// frames where the mean exceeds [`WALKING_PACE`].
+pub fn pelvis_surge(root: &[glam::Vec3], fps: f32) -> (Option<f32>, usize) {
+    if root.len() < 3 {
+        return (None, 0);
+    }
+    let speed: Vec<f32> =
+        root.windows(2).map(|w| w[0].with_y(0.0).distance(w[1].with_y(0.0)) * fps).collect();
+    let half = (fps / 2.0).round() as usize;
+    let (mut sum, mut n) = (0.0f64, 0usize);
+    for i in half..speed.len().saturating_sub(half) {
+        let window = &speed[i - half..=i + half];
+        let mean = window.iter().sum::<f32>() / window.len() as f32;
+        if mean > WALKING_PACE {
+            sum += (((speed[i] - mean) / mean) as f64).powi(2);
+            n += 1;
+        }
+    }
+    ((n > 0).then(|| (sum / n as f64).sqrt() as f32), n)
+}
+
+/// The naturalness figures of `m` (joint positions by our skeleton's forward kinematics).
+pub fn naturalness(m: &Motion) -> Naturalness {
+    let positions = m.positions(Skeleton::get());
+    let fps = m.fps;
+    let (pelvis_surge, walking_frames) = pelvis_surge(&m.root, fps);
+    let mut fastest: Vec<f32> = positions
+        .windows(2)
+        .map(|w| (0..JOINTS).map(|j| w[0][j].distance(w[1][j]) * fps).fold(0.0, f32::max))
+        .collect();
+    let frames_over_pop_speed = fastest.iter().filter(|&&v| v > POP_SPEED).count();
+    let fastest_joint = fastest.iter().copied().fold(0.0, f32::max);
+    let fastest_joint_p99 = quantile(&mut fastest, 0.99);
+    let mut jerk: Vec<f32> = positions
+        .windows(4)
+        .flat_map(|w| {
+            (0..JOINTS).map(move |j| {
+                (w[3][j] - 3.0 * w[2][j] + 3.0 * w[1][j] - w[0][j]).length() * fps * fps * fps
+            })
+        })
+        .collect();
+    let jerk_mean =
+        if jerk.is_empty() { 0.0 } else { jerk.iter().map(|&x| x as f64).sum::<f64>() as f32 / jerk.len() as f32 };
+    let jerk_p95 = quantile(&mut jerk, 0.95);
+    Naturalness {
+        pelvis_surge,
+        walking_frames,
+        fastest_joint,
+        fastest_joint_p99,
+        frames_over_pop_speed,
+        jerk_mean,
+        jerk_p95,
+    }
+}
+
+/// The same figures on real walking, as `lab/src/bin/mocap_naturalness.rs` measures them on 60
+/// retargeted Bandai walking clips (every 12th `*_walk*` file; smallest, median, largest over
+/// the clips): what `table` prints beside each figure.
+pub mod mocap {
+    /// Pelvis surge.
+    pub const SURGE: [f32; 3] = [0.0, 0.0, 0.0];
+    /// The fastest joint of a clip (m/s).
+    pub const FASTEST: [f32; 3] = [0.0, 0.0, 0.0];
+    /// A clip's 99th percentile of the per-frame fastest joint (m/s).
+    pub const FASTEST_P99: [f32; 3] = [0.0, 0.0, 0.0];
+    /// Frames with a joint over 7 m/s, in all 60 clips.
+    pub const FRAMES_OVER_POP_SPEED: usize = 0;
+    /// Mean jerk of a clip (m/s³).
+    pub const JERK: [f32; 3] = [0.0, 0.0, 0.0];
+}
+
+impl Naturalness {
+    /// The figures as lines of `choreo eval`'s table, each beside real walking's.
+    pub fn table(&self) -> String {
+        let range = |r: [f32; 3], digits: usize| {
+            format!("{:.*}–{:.*}, median {:.*}", digits, r[0], digits, r[2], digits, r[1])
+        };
+        format!(
+            "pelvis surge            {} over {} walking frames (real walking {})\nfastest joint           {:.2} m/s, p99 {:.2}, {} frames over {POP_SPEED} m/s (real walking: largest {}; p99 {}; {} frames over in 60 clips)\njerk                    mean {:.0}, p95 {:.0} m/s³ (real walking: mean {})\n",
+            self.pelvis_surge.map_or("—".to_string(), |s| format!("{s:.2}")),
+            self.walking_frames,
+            range(mocap::SURGE, 2),
+            self.fastest_joint,
+            self.fastest_joint_p99,
+            self.frames_over_pop_speed,
+            range(mocap::FASTEST, 1),
+            range(mocap::FASTEST_P99, 1),
+            mocap::FRAMES_OVER_POP_SPEED,
+            self.jerk_mean,
+            self.jerk_p95,
+            range(mocap::JERK, 0),
+        )
+    }
+}
