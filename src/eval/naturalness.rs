@@ -3,7 +3,7 @@
 //!
 //! - **pelvis surge**: while walking, how much the pelvis's horizontal speed swings around its
 //!   one-second mean. Real walking swings by about a fifth of its speed (60 retargeted Bandai
-//!   walking clips: 0.14–0.30, median 0.21); a body that lurches within each step swings by
+//!   walking clips: 0.12–0.32, median 0.20, [`mocap`]); a body that lurches within each step swings by
 //!   more, one that glides at a constant speed by less.
 //! - **fastest joint per frame**: the speed (m/s) of the frame's fastest joint. Real walking's
 //!   feet reach 4–6 m/s in swing; a foot that pops from one place to another goes much faster.
@@ -15,8 +15,8 @@ use serde::Serialize;
 
 /// The pace (m/s, over a second) above which a frame counts as walking for the pelvis surge.
 pub const WALKING_PACE: f32 = 0.8;
-/// A joint faster than this (m/s) pops: real walking stays under it (five frames over it in
-/// 60 Bandai walking clips, all in one angry walk).
+/// A joint faster than this (m/s) pops: real walking stays under it (the fastest joint of 60
+/// Bandai walking clips is 6.07 m/s, [`mocap`]).
 pub const POP_SPEED: f32 = 7.0;
 
 #[derive(Clone, Debug, Default, Serialize, PartialEq)]
@@ -86,8 +86,11 @@ pub fn naturalness(m: &Motion) -> Naturalness {
             })
         })
         .collect();
-    let jerk_mean =
-        if jerk.is_empty() { 0.0 } else { jerk.iter().map(|&x| x as f64).sum::<f64>() as f32 / jerk.len() as f32 };
+    let jerk_mean = if jerk.is_empty() {
+        0.0
+    } else {
+        jerk.iter().map(|&x| x as f64).sum::<f64>() as f32 / jerk.len() as f32
+    };
     let jerk_p95 = quantile(&mut jerk, 0.95);
     Naturalness {
         pelvis_surge,
@@ -105,15 +108,15 @@ pub fn naturalness(m: &Motion) -> Naturalness {
 /// the clips): what `table` prints beside each figure.
 pub mod mocap {
     /// Pelvis surge.
-    pub const SURGE: [f32; 3] = [0.0, 0.0, 0.0];
+    pub const SURGE: [f32; 3] = [0.12, 0.20, 0.32];
     /// The fastest joint of a clip (m/s).
-    pub const FASTEST: [f32; 3] = [0.0, 0.0, 0.0];
+    pub const FASTEST: [f32; 3] = [2.37, 4.09, 6.07];
     /// A clip's 99th percentile of the per-frame fastest joint (m/s).
-    pub const FASTEST_P99: [f32; 3] = [0.0, 0.0, 0.0];
+    pub const FASTEST_P99: [f32; 3] = [2.28, 4.07, 5.92];
     /// Frames with a joint over 7 m/s, in all 60 clips.
     pub const FRAMES_OVER_POP_SPEED: usize = 0;
     /// Mean jerk of a clip (m/s³).
-    pub const JERK: [f32; 3] = [0.0, 0.0, 0.0];
+    pub const JERK: [f32; 3] = [41.0, 110.0, 292.0];
 }
 
 impl Naturalness {
@@ -137,5 +140,62 @@ impl Naturalness {
             self.jerk_p95,
             range(mocap::JERK, 0),
         )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::Vec3;
+
+    /// A pelvis track at `fps` whose horizontal speed is `speed(t)` m/s along +X.
+    fn track(frames: usize, fps: f32, speed: impl Fn(f32) -> f32) -> Vec<Vec3> {
+        let mut x = 0.0;
+        (0..frames)
+            .map(|f| {
+                x += speed(f as f32 / fps) / fps;
+                Vec3::new(x, 0.9, 0.0)
+            })
+            .collect()
+    }
+
+    #[test]
+    fn a_glide_has_no_surge_and_a_standstill_is_not_walking() {
+        let (s, n) = pelvis_surge(&track(120, 30.0, |_| 1.3), 30.0);
+        assert!(s.unwrap() < 1e-4 && n > 0, "{s:?}");
+        assert_eq!(pelvis_surge(&track(120, 30.0, |_| 0.0), 30.0), (None, 0));
+    }
+
+    #[test]
+    fn a_speed_that_swings_by_a_fifth_within_each_step_surges_by_its_root_mean_square() {
+        // Two steps a second (1.0 Hz gait cycle, 2 Hz in the pelvis speed), ±0.26 m/s at 1.3.
+        let (s, _) = pelvis_surge(
+            &track(300, 30.0, |t| 1.3 + 0.26 * (std::f32::consts::TAU * 2.0 * t).sin()),
+            30.0,
+        );
+        let expected = 0.26 / 1.3 / 2f32.sqrt();
+        assert!((s.unwrap() - expected).abs() < 0.01, "{s:?} against {expected}");
+    }
+
+    #[test]
+    fn a_joint_that_jumps_is_the_fastest_and_pops() {
+        let mut m = crate::engine::walk::seed_walk();
+        let f = m.len() / 2;
+        m.root[f] += Vec3::new(0.5, 0.0, 0.0);
+        let n = naturalness(&m);
+        assert!(n.fastest_joint > 0.5 * 30.0 * 0.9, "{n:?}");
+        assert_eq!(n.frames_over_pop_speed, 2, "into the jump and out of it: {n:?}");
+    }
+
+    #[test]
+    fn real_walking_measures_as_real_walking() {
+        let clip = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("tests/fixtures/held_out/bandai/dataset-2_walk_normal_019.bvh.gz");
+        let m = crate::data::load_motion(&clip, false).unwrap().motion;
+        let n = naturalness(&m);
+        let s = n.pelvis_surge.unwrap();
+        assert!((mocap::SURGE[0]..=mocap::SURGE[2]).contains(&s), "{n:?}");
+        assert_eq!(n.frames_over_pop_speed, 0, "{n:?}");
+        assert!(n.fastest_joint <= mocap::FASTEST[2], "{n:?}");
     }
 }

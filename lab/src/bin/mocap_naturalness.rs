@@ -8,7 +8,13 @@ use choreo::eval::naturalness::naturalness;
 fn quantiles(mut v: Vec<f32>) -> String {
     v.sort_by(f32::total_cmp);
     let q = |p: f32| v[((v.len() - 1) as f32 * p).round() as usize];
-    format!("smallest {:.2}, median {:.2}, p90 {:.2}, largest {:.2}", q(0.0), q(0.5), q(0.9), q(1.0))
+    format!(
+        "smallest {:.2}, median {:.2}, p90 {:.2}, largest {:.2}",
+        q(0.0),
+        q(0.5),
+        q(0.9),
+        q(1.0)
+    )
 }
 
 fn main() {
@@ -25,7 +31,8 @@ fn main() {
         .collect();
     files.sort();
     let picked: Vec<_> = files.iter().step_by(step.max(1)).collect();
-    let (mut surge, mut fastest, mut p99, mut jerk) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    let (mut surge, mut fastest, mut p99, mut jerk) =
+        (Vec::new(), Vec::new(), Vec::new(), Vec::new());
     let mut over = 0;
     for f in &picked {
         let m = choreo::data::load_motion(f, false).unwrap_or_else(|e| panic!("{e}")).motion;
