@@ -112,3 +112,62 @@ fn every_action_of_the_plan_carries_its_anchor_and_keypoint_errors() {
     assert!(ron.contains("errors"));
     assert_eq!(choreo::plan::Plan::from_ron(&ron).unwrap(), plan);
 }
+
+/// A solver that knows no network: the rest pose at standing height, refusing keypoints higher
+/// than `refuse_above` metres. The anchor stage must work with any `PoseSolver`.
+struct RestPose {
+    refuse_above: f32,
+}
+
+impl choreo::anchors::PoseSolver for RestPose {
+    fn solve(
+        &self,
+        keypoints: &[(usize, glam::Vec3)],
+    ) -> Result<choreo::anchors::LocalPose, String> {
+        let verdict = if keypoints.iter().any(|(_, p)| p.y > self.refuse_above) {
+            Verdict::Missed { joint: "right_hand", error: 0.3 }
+        } else {
+            Verdict::Met
+        };
+        Ok(choreo::anchors::LocalPose {
+            root: glam::Vec3::new(0.0, 0.9, 0.0),
+            rotations: [glam::Quat::IDENTITY; choreo::body::JOINTS],
+            errors: keypoints.iter().map(|(j, _)| (*j, 0.01)).collect(),
+            verdict,
+        })
+    }
+}
+
+#[test]
+fn the_anchor_stage_runs_any_pose_solver_and_places_its_pose_where_the_action_is() {
+    let script = "walk_to shelf\ngrab at 1.0m\nsit on couch\n";
+    let compiled = compile_source("any.choreo", script.into(), None, &Options::default());
+    assert_eq!(compiled.anchor_requests.len(), 2, "one request per action");
+    let plan = compiled.plan.as_ref().expect("the front end alone compiles it");
+    assert!(crate::common::acts(plan).iter().all(|a| a.anchor.is_none()));
+
+    let mut out = compiled;
+    choreo::anchors::solve(&mut out, &RestPose { refuse_above: f32::INFINITY });
+    let plan = out.plan.expect("every pose met");
+    for act in crate::common::acts(&plan) {
+        let anchor = act.anchor.as_ref().expect("an anchor on every action");
+        // The solver's pose is in the action's frame: the stage puts it at the standing point.
+        let (root, stand) = (crate::common::v(anchor.root), crate::common::v(act.stand));
+        assert!((root.with_y(0.0) - stand.with_y(0.0)).length() < 1e-3, "{root} at {stand}");
+        assert!((root.y - 0.9).abs() < 1e-3);
+    }
+
+    // The grab's hand is 1.0 m up, the seated pelvis lower: refusing the grab is its diagnostic.
+    let mut out = compile_source("any.choreo", script.into(), None, &Options::default());
+    choreo::anchors::solve(&mut out, &RestPose { refuse_above: 0.9 });
+    let errors: Vec<_> = out.diagnostics.iter().filter(|d| d.is_error()).collect();
+    assert_eq!(
+        errors.len(),
+        1,
+        "{:?}",
+        out.diagnostics.iter().map(|d| &d.message).collect::<Vec<_>>()
+    );
+    assert!(errors[0].message.contains("`grab` cannot be posed"), "{}", errors[0].message);
+    assert_eq!(out.sources.slice(errors[0].primary.as_ref().unwrap().span), "grab at 1.0m");
+    assert!(out.plan.is_none(), "a plan with a failed anchor is no plan");
+}

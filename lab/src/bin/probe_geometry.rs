@@ -1,7 +1,7 @@
 //! Which frames of a script's motion have a joint inside geometry, by phase (developer probe):
 //! every such frame (`choreo eval SCRIPT` counts the walking ones), each with its phase, the statement's line, the
 //! joints and what they are in. `WALKNET=DIR` walks with a WalkNet checkpoint;
-//! `ARMS=0` leaves out the arm clearance pass.
+//! `ENGINE=FILE.ron` runs other engine parameters (`lab/engines/no_arm_clearance.ron`: no arm clearance pass).
 //! `cargo run --release -p choreo-lab --bin probe_geometry -- SCRIPT`
 use choreo::body::joints::JOINT_NAMES;
 use choreo::engine::run::{EngineParams, Models, run};
