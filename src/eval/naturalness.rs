@@ -66,15 +66,21 @@ pub fn pelvis_surge(root: &[glam::Vec3], fps: f32) -> (Option<f32>, usize) {
     ((n > 0).then(|| (sum / n as f64).sqrt() as f32), n)
 }
 
+/// Per frame from the second on, the speed (m/s) of its fastest joint since the frame before;
+/// `positions` are joint positions per frame.
+pub fn fastest_joint_per_frame(positions: &[[glam::Vec3; JOINTS]], fps: f32) -> Vec<f32> {
+    positions
+        .windows(2)
+        .map(|w| (0..JOINTS).map(|j| w[0][j].distance(w[1][j]) * fps).fold(0.0, f32::max))
+        .collect()
+}
+
 /// The naturalness figures of `m` (joint positions by our skeleton's forward kinematics).
 pub fn naturalness(m: &Motion) -> Naturalness {
     let positions = m.positions(Skeleton::get());
     let fps = m.fps;
     let (pelvis_surge, walking_frames) = pelvis_surge(&m.root, fps);
-    let mut fastest: Vec<f32> = positions
-        .windows(2)
-        .map(|w| (0..JOINTS).map(|j| w[0][j].distance(w[1][j]) * fps).fold(0.0, f32::max))
-        .collect();
+    let mut fastest = fastest_joint_per_frame(&positions, fps);
     let frames_over_pop_speed = fastest.iter().filter(|&&v| v > POP_SPEED).count();
     let fastest_joint = fastest.iter().copied().fold(0.0, f32::max);
     let fastest_joint_p99 = quantile(&mut fastest, 0.99);

@@ -80,6 +80,10 @@ struct Transitions {
     frames: usize,
     foot_skate_vertex: f32,
     foot_skate_joint: f32,
+    /// The fastest joint of any transition frame (m/s), and the transition frames with a joint
+    /// over `eval::naturalness::POP_SPEED`.
+    fastest_joint: f32,
+    frames_over_pop_speed: usize,
 }
 
 /// How far one walk of a script ended from its target.
@@ -171,12 +175,26 @@ fn script(
             transition.iter().map(|r| skate(r.clone()) * r.len() as f32).sum::<f32>()
                 / n.max(1) as f32
         };
+        let positions = done.motion.positions(skel);
+        let fastest =
+            crate::eval::naturalness::fastest_joint_per_frame(&positions, done.motion.fps);
+        // Frame f's speed is fastest[f - 1], from the frame before it.
+        let speeds: Vec<f32> = transition
+            .iter()
+            .flat_map(|r| r.clone())
+            .filter_map(|f| f.checked_sub(1).and_then(|i| fastest.get(i)).copied())
+            .collect();
         Transitions {
             frames: n,
             foot_skate_vertex: weighted(&|r| {
                 crate::eval::skate::foot_skate(&toe[r], scene.floor_height)
             }),
             foot_skate_joint: weighted(&|r| crate::eval::skate::joint_skate(&joints[r])),
+            fastest_joint: speeds.iter().copied().fold(0.0, f32::max),
+            frames_over_pop_speed: speeds
+                .iter()
+                .filter(|&&v| v > crate::eval::naturalness::POP_SPEED)
+                .count(),
         }
     });
     // One segment per step, in order.
@@ -207,10 +225,13 @@ fn script(
         out!("{}", m.table());
         if let Some(t) = &transitions {
             outln!(
-                "transitions            {} frames; foot skate {:.3} (toe vertex) / {:.3} (toe joint) cm/frame",
+                "transitions            {} frames; foot skate {:.3} (toe vertex) / {:.3} (toe joint) cm/frame; fastest joint {:.1} m/s, {} frames over {} m/s",
                 t.frames,
                 t.foot_skate_vertex,
-                t.foot_skate_joint
+                t.foot_skate_joint,
+                t.fastest_joint,
+                t.frames_over_pop_speed,
+                crate::eval::naturalness::POP_SPEED
             );
         }
         for e in &ends {
