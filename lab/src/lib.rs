@@ -2,6 +2,10 @@
 //! prior, and the engine's parameters from `ENGINE=FILE.ron` (the format `choreo run --engine`
 //! reads; `lab/engines/` holds the variants the docs measure).
 
+/// The project's root (where `assets/`, `scripts/` and `tests/fixtures/` are), one folder above
+/// this package; `../shared` is beside it.
+pub const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
+
 #[path = "../../tests/common/room.rs"]
 pub mod room;
 

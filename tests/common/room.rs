@@ -90,7 +90,12 @@ impl ObjWriter {
 }
 
 fn kit(file: &str) -> String {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/kenney");
+    // Built into the tests (the crate's root) and into `lab/` (one folder down).
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let dir = [root.join("tests/fixtures/kenney"), root.join("../tests/fixtures/kenney")]
+        .into_iter()
+        .find(|d| d.is_dir())
+        .expect("tests/fixtures/kenney");
     std::fs::read_to_string(dir.join(file)).unwrap()
 }
 

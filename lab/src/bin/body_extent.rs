@@ -4,8 +4,7 @@
 //! heading from one frame to the next: what a cap on the network's sideways jitter would rest on. `cargo run --release -p choreo-lab --bin body_extent`
 //! (needs `../shared/mocap`).
 fn main() {
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../shared/mocap/bandai/dataset-2/data");
+    let dir = std::path::Path::new(choreo_lab::ROOT).join("../shared/mocap/bandai/dataset-2/data");
     let mut files: Vec<_> = std::fs::read_dir(&dir)
         .expect("../shared/mocap")
         .filter_map(|e| e.ok())

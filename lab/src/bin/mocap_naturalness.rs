@@ -19,7 +19,7 @@ fn quantiles(mut v: Vec<f32>) -> String {
 
 fn main() {
     let step: usize = std::env::args().nth(1).and_then(|s| s.parse().ok()).unwrap_or(12);
-    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/mocap/bandai");
+    let root = std::path::Path::new(choreo_lab::ROOT).join("../shared/mocap/bandai");
     let mut files: Vec<std::path::PathBuf> = ["dataset-1", "dataset-2"]
         .iter()
         .flat_map(|d| std::fs::read_dir(root.join(d).join("data")).expect("../shared/mocap/bandai"))

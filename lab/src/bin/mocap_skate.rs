@@ -4,8 +4,7 @@
 //! `cargo run --release -p choreo-lab --bin mocap_skate -- [STYLE_FILTER]` (needs `../shared/mocap`).
 fn main() {
     let filter = std::env::args().nth(1).unwrap_or_else(|| "_walk_".into());
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../shared/mocap/bandai/dataset-2/data");
+    let dir = std::path::Path::new(choreo_lab::ROOT).join("../shared/mocap/bandai/dataset-2/data");
     let mut files: Vec<_> = std::fs::read_dir(&dir)
         .expect("../shared/mocap")
         .filter_map(|e| e.ok())

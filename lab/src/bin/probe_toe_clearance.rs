@@ -52,8 +52,7 @@ fn main() {
     let mesh = choreo::body::mesh::BodyMesh::get();
     let skel = choreo::body::Skeleton::get();
     let v = choreo::eval::right_toe_vertex(mesh);
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../shared/mocap/bandai/dataset-2/data");
+    let dir = std::path::Path::new(choreo_lab::ROOT).join("../shared/mocap/bandai/dataset-2/data");
     let mut files: Vec<_> = std::fs::read_dir(&dir)
         .expect("../shared/mocap")
         .filter_map(|e| e.ok())

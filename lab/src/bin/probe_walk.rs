@@ -9,7 +9,7 @@ fn main() {
     let dir = args.next().expect("checkpoint dir");
     let out = args.next();
     let model = WalkModel::load(std::path::Path::new(&dir)).unwrap();
-    let clip = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+    let clip = std::path::Path::new(choreo_lab::ROOT)
         .join("tests/fixtures/mocap/bandai/dataset-2_walk_normal_013.bvh.gz");
     let m = choreo::data::load_motion(&clip, false).unwrap().motion;
     let seed = choreo::motion::Motion {

@@ -67,7 +67,7 @@ fn main() {
         licence: "CC BY-NC 4.0 (trained on the Bandai-Namco Research Motion Dataset among others); see assets/models/LICENSE.md".into(),
         metrics,
     };
-    let out = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/models");
+    let out = Path::new(choreo_lab::ROOT).join("assets/models");
     std::fs::create_dir_all(&out).unwrap();
     std::fs::write(
         out.join("prior.safetensors"),
