@@ -64,6 +64,7 @@ fn tiny_checkpoint() -> std::path::PathBuf {
         rollout: 0,
         foot_weight: 0.0,
         contact_weight: 0.0,
+        clip_grad_norm: None,
     };
     let mut t = choreo::train::walknet::Trainer::new(&opts, &ds).unwrap();
     t.step(&ds).unwrap();

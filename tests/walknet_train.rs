@@ -34,6 +34,7 @@ fn opts(dir: &Path) -> Options {
         rollout: 0,
         foot_weight: 0.0,
         contact_weight: 0.0,
+        clip_grad_norm: None,
     }
 }
 

@@ -40,6 +40,8 @@ pub struct Options {
     /// planted feet's slide, both in m², added to the feature loss. 0 and 0: the paper's loss.
     pub foot_weight: f32,
     pub contact_weight: f32,
+    /// Largest global gradient norm of a step (`None`: no clipping; see [`Adam::max_grad_norm`]).
+    pub clip_grad_norm: Option<f64>,
 }
 
 /// Frames after the last input frame that a training goal may lie: 10–60, i.e. ≈ 0.4–2.6 m
@@ -211,6 +213,7 @@ impl Trainer {
             }
         }
         adam.lr = opts.lr;
+        adam.max_grad_norm = opts.clip_grad_norm;
         let rng = opts.seed.max(1) ^ (state.step.wrapping_mul(0x9E37_79B9_7F4A_7C15)).max(1);
         let mut t = Trainer {
             net,

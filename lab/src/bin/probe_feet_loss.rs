@@ -20,6 +20,7 @@ fn main() {
         rollout: 0,
         foot_weight: 0.0,
         contact_weight: 0.0,
+        clip_grad_norm: None,
     };
     let mut t = choreo::train::walknet::Trainer::new(&opts, &ds).unwrap();
     let (x, y) = t.batch(&ds, 64, 0).unwrap();

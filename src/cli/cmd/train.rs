@@ -125,6 +125,10 @@ pub struct WalkNetArgs {
     /// With --residual, also extrapolate the root by its last velocity.
     #[arg(long)]
     pub extrapolate_root: bool,
+    /// Scale each step's gradients down to this global norm where they exceed it (default: no
+    /// clipping).
+    #[arg(long)]
+    pub clip_grad_norm: Option<f64>,
 }
 
 /// What the training loop needs of a trainer (bound to its data).
@@ -248,6 +252,7 @@ fn walknet(a: &WalkNetArgs) -> ExitCode {
         rollout,
         foot_weight,
         contact_weight,
+        clip_grad_norm: a.clip_grad_norm,
     };
     match Trainer::new(&opts, &ds) {
         Ok(t) => drive(&mut WalkNetRun(t, &ds), steps, checkpoint_every, out),
