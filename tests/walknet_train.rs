@@ -140,3 +140,22 @@ fn the_foot_terms_reach_every_parameter_and_keep_planted_feet_stiller_than_the_f
         "planted feet slide {plain:.2} cm with the feature loss alone, {with_feet:.2} cm with the foot terms"
     );
 }
+
+#[test]
+fn a_root_velocity_net_trains_every_parameter() {
+    let mut ds = fixture_dataset();
+    ds.validation = vec![false, true];
+    let dir = std::env::temp_dir().join(format!("choreo-walknet-steps-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let config = WalkNetConfig { root_velocity: true, ..WalkNetConfig::TINY };
+    let mut t = Trainer::new(&Options { config, ..opts(&dir) }, &ds).unwrap();
+    let before = t.validate(&ds).unwrap();
+    let (_, touched) = t.step(&ds).unwrap();
+    assert_eq!(touched, t.adam.var_count(), "every parameter receives a gradient");
+    for _ in 0..120 {
+        t.step(&ds).unwrap();
+    }
+    let after = t.validate(&ds).unwrap();
+    assert!(after < before * 0.8, "validation loss {before:.4} → {after:.4}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

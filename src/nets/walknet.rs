@@ -29,6 +29,14 @@ pub struct WalkNetConfig {
     /// badly; measured, the network's next-frame root error was twice a whole step without it.
     #[serde(default)]
     pub extrapolate_root: bool,
+    /// Predict the root's horizontal position as steps: each output frame's root x and z are
+    /// the last input frame's plus the running sum of the network's per-frame steps (the other
+    /// features stay absolute). An absolute root in the goal's frame spans metres, and a small
+    /// relative error is a lurch of the whole body from one frame to the next; a step is a few
+    /// centimetres, and unlike `extrapolate_root` it does not feed the network's own velocity
+    /// back into the next prediction.
+    #[serde(default)]
+    pub root_velocity: bool,
 }
 
 impl WalkNetConfig {
@@ -41,6 +49,7 @@ impl WalkNetConfig {
         ff: 1024,
         residual: false,
         extrapolate_root: false,
+        root_velocity: false,
     };
     /// What trains on two CPU cores (DESIGN.md: width 256 runs ≈3× faster than 512).
     pub const SMALL: WalkNetConfig = WalkNetConfig {
@@ -51,6 +60,7 @@ impl WalkNetConfig {
         ff: 512,
         residual: false,
         extrapolate_root: false,
+        root_velocity: false,
     };
     /// For tests.
     pub const TINY: WalkNetConfig = WalkNetConfig {
@@ -61,6 +71,7 @@ impl WalkNetConfig {
         ff: 64,
         residual: false,
         extrapolate_root: false,
+        root_velocity: false,
     };
 
     /// Multiply–adds of one forward pass over one window, ×2 for FLOPs.
@@ -72,6 +83,10 @@ impl WalkNetConfig {
         io + l * per_layer
     }
 }
+
+/// A root step of one raw output unit, in normalized root units: about a frame's walking (1.3 m/s
+/// is 4.3 cm a frame; the root's standard deviation in the goal's frame is 0.6–0.8 m).
+pub const ROOT_STEP: f64 = 0.05;
 
 pub struct WalkNet {
     pub config: WalkNetConfig,
@@ -101,13 +116,36 @@ impl WalkNet {
         })
     }
 
+    /// `y` with its root x and z (features 0 and 2) read as per-frame steps of
+    /// [`ROOT_STEP`] normalized units, summed from the last input frame's root (`root_velocity`).
+    fn root_from_steps(&self, x: &Tensor, y: &Tensor) -> Result<Tensor> {
+        let k = self.config.frames;
+        let dev = x.device();
+        let mut mask = vec![0f32; FEATURES];
+        mask[0] = 1.0;
+        mask[2] = 1.0;
+        let mask = Tensor::from_vec(mask, (1, 1, FEATURES), dev)?;
+        let keep = (mask.ones_like()? - &mask)?;
+        // Row i sums the steps of frames 0..=i.
+        let tri: Vec<f32> =
+            (0..k * k).map(|n| if n % k <= n / k { ROOT_STEP as f32 } else { 0.0 }).collect();
+        let tri = Tensor::from_vec(tri, (k, k), dev)?;
+        let steps = y.broadcast_mul(&mask)?;
+        let walked = tri.broadcast_left(y.dim(0)?)?.matmul(&steps.contiguous()?)?;
+        let last = x.narrow(1, k - 1, 1)?.broadcast_mul(&mask)?;
+        (y.broadcast_mul(&keep)? + walked)?.broadcast_add(&last)
+    }
+
     /// `[batch, K, 219]` normalized frames → the next `[batch, K, 219]`.
     pub fn forward(&self, x: &Tensor) -> Result<Tensor> {
         let mut h = self.input.forward(x)?.broadcast_add(&self.positions)?;
         for l in &self.layers {
             h = l.forward(&h)?;
         }
-        let y = self.output.forward(&self.norm.forward(&h)?)?;
+        let mut y = self.output.forward(&self.norm.forward(&h)?)?;
+        if self.config.root_velocity {
+            y = self.root_from_steps(x, &y)?;
+        }
         if !self.config.residual {
             return Ok(y);
         }
@@ -127,5 +165,48 @@ impl WalkNet {
             .to_dtype(x.dtype())?
             .reshape((1, k, 1))?;
         y + velocity.broadcast_mul(&mask)?.broadcast_mul(&ahead)?
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use candle_core::{Device, IndexOp};
+    use candle_nn::VarMap;
+
+    #[test]
+    fn a_root_velocity_net_walks_its_root_by_the_plain_nets_outputs_as_steps() {
+        let dev = Device::Cpu;
+        let varmap = VarMap::new();
+        let plain =
+            WalkNet::new(WalkNetConfig::TINY, super::super::seeded::var_builder(&varmap, 4, &dev))
+                .unwrap();
+        let stepping = WalkNet::new(
+            WalkNetConfig { root_velocity: true, ..WalkNetConfig::TINY },
+            super::super::seeded::var_builder(&varmap, 4, &dev),
+        )
+        .unwrap();
+        let k = WalkNetConfig::TINY.frames;
+        let x = Tensor::randn(0f32, 1.0, (2, k, FEATURES), &dev).unwrap();
+        let raw = plain.forward(&x).unwrap();
+        let out = stepping.forward(&x).unwrap();
+        for b in 0..2 {
+            let last = x.i((b, k - 1)).unwrap().to_vec1::<f32>().unwrap();
+            let raw = raw.i(b).unwrap().to_vec2::<f32>().unwrap();
+            let out = out.i(b).unwrap().to_vec2::<f32>().unwrap();
+            for f in [0usize, 1, 5, k - 1] {
+                for j in [0usize, 2] {
+                    let walked: f32 = (0..=f).map(|i| raw[i][j]).sum::<f32>() * ROOT_STEP as f32;
+                    assert!(
+                        (out[f][j] - (last[j] + walked)).abs() < 1e-4,
+                        "frame {f}, feature {j}"
+                    );
+                }
+                // Everything else is the plain net's.
+                for j in [1usize, 3, 100, FEATURES - 1] {
+                    assert!((out[f][j] - raw[f][j]).abs() < 1e-5, "frame {f}, feature {j}");
+                }
+            }
+        }
     }
 }

@@ -125,6 +125,10 @@ pub struct WalkNetArgs {
     /// With --residual, also extrapolate the root by its last velocity.
     #[arg(long)]
     pub extrapolate_root: bool,
+    /// Predict the root's horizontal position as per-frame steps from the last input frame
+    /// (WalkNetConfig::root_velocity); not with --residual.
+    #[arg(long, conflicts_with = "residual")]
+    pub root_velocity: bool,
     /// Scale each step's gradients down to this global norm where they exceed it (default: no
     /// clipping).
     #[arg(long)]
@@ -225,6 +229,7 @@ fn walknet(a: &WalkNetArgs) -> ExitCode {
     let config = WalkNetConfig {
         residual: a.residual,
         extrapolate_root: a.residual && a.extrapolate_root,
+        root_velocity: a.root_velocity,
         ..config
     };
     let (steps, batch, lr) = (a.run.steps, a.run.batch.unwrap_or(32), a.run.lr.unwrap_or(3e-4));
