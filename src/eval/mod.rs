@@ -88,16 +88,7 @@ pub fn evaluate(
     };
     let penetrating =
         grid.map(|g| positions.iter().filter(|p| p.iter().any(|j| g.is_inside(*j))).count());
-    let fps = m.fps;
-    let mut jerk = 0.0f64;
-    let mut n = 0usize;
-    for w in positions.windows(4) {
-        for j in 0..crate::body::JOINTS {
-            let third = w[3][j] - 3.0 * w[2][j] + 3.0 * w[1][j] - w[0][j];
-            jerk += (third.length() * fps * fps * fps) as f64;
-            n += 1;
-        }
-    }
+    let naturalness = naturalness::of_positions(&positions, &m.root, m.fps);
     Metrics {
         frames: m.len(),
         foot_skate_vertex: skate::foot_skate(&toe_v, floor),
@@ -106,8 +97,8 @@ pub fn evaluate(
         path_deviation_mean: dev_mean,
         path_deviation_max: dev_max,
         penetrating_frames: penetrating,
-        jitter: if n > 0 { (jerk / n as f64) as f32 } else { 0.0 },
-        naturalness: naturalness::naturalness(m),
+        jitter: naturalness.jerk_mean,
+        naturalness,
     }
 }
 

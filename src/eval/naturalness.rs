@@ -77,10 +77,18 @@ pub fn fastest_joint_per_frame(positions: &[[glam::Vec3; JOINTS]], fps: f32) -> 
 
 /// The naturalness figures of `m` (joint positions by our skeleton's forward kinematics).
 pub fn naturalness(m: &Motion) -> Naturalness {
-    let positions = m.positions(Skeleton::get());
-    let fps = m.fps;
-    let (pelvis_surge, walking_frames) = pelvis_surge(&m.root, fps);
-    let mut fastest = fastest_joint_per_frame(&positions, fps);
+    of_positions(&m.positions(Skeleton::get()), &m.root, m.fps)
+}
+
+/// The naturalness figures from joint positions per frame (the pelvis track `root`), for callers
+/// that have them already.
+pub fn of_positions(
+    positions: &[[glam::Vec3; JOINTS]],
+    root: &[glam::Vec3],
+    fps: f32,
+) -> Naturalness {
+    let (pelvis_surge, walking_frames) = pelvis_surge(root, fps);
+    let mut fastest = fastest_joint_per_frame(positions, fps);
     let frames_over_pop_speed = fastest.iter().filter(|&&v| v > POP_SPEED).count();
     let fastest_joint = fastest.iter().copied().fold(0.0, f32::max);
     let fastest_joint_p99 = quantile(&mut fastest, 0.99);
@@ -95,7 +103,7 @@ pub fn naturalness(m: &Motion) -> Naturalness {
     let jerk_mean = if jerk.is_empty() {
         0.0
     } else {
-        jerk.iter().map(|&x| x as f64).sum::<f64>() as f32 / jerk.len() as f32
+        (jerk.iter().map(|&x| x as f64).sum::<f64>() / jerk.len() as f64) as f32
     };
     let jerk_p95 = quantile(&mut jerk, 0.95);
     Naturalness {

@@ -88,6 +88,19 @@ impl WalkNetConfig {
 /// is 4.3 cm a frame; the root's standard deviation in the goal's frame is 0.6–0.8 m).
 pub const ROOT_STEP: f64 = 0.05;
 
+/// The root x/z mask `[1, 1, 219]`, its complement, and the `[K, K]` matrix whose row i sums
+/// the steps of frames 0..=i (times [`ROOT_STEP`]).
+fn step_tensors(k: usize, dev: &candle_core::Device) -> Result<(Tensor, Tensor, Tensor)> {
+    let mut mask = vec![0f32; FEATURES];
+    mask[0] = 1.0;
+    mask[2] = 1.0;
+    let mask = Tensor::from_vec(mask, (1, 1, FEATURES), dev)?;
+    let keep = (mask.ones_like()? - &mask)?;
+    let tri: Vec<f32> =
+        (0..k * k).map(|n| if n % k <= n / k { ROOT_STEP as f32 } else { 0.0 }).collect();
+    Ok((mask, keep, Tensor::from_vec(tri, (k, k), dev)?))
+}
+
 pub struct WalkNet {
     pub config: WalkNetConfig,
     input: Linear,
@@ -95,6 +108,9 @@ pub struct WalkNet {
     layers: Vec<EncoderLayer>,
     norm: LayerNorm,
     output: Linear,
+    /// With `root_velocity`: the root x/z mask, its complement and the running-sum matrix,
+    /// built once (the engine calls the network once per generated frame).
+    steps: Option<(Tensor, Tensor, Tensor)>,
 }
 
 impl WalkNet {
@@ -113,6 +129,11 @@ impl WalkNet {
                 .collect::<Result<_>>()?,
             norm: LayerNorm::new(d, vb.pp("norm"))?,
             output: linear(d, FEATURES, vb.pp("output"))?,
+            steps: if config.root_velocity {
+                Some(step_tensors(config.frames, vb.device())?)
+            } else {
+                None
+            },
         })
     }
 
@@ -120,20 +141,11 @@ impl WalkNet {
     /// [`ROOT_STEP`] normalized units, summed from the last input frame's root (`root_velocity`).
     fn root_from_steps(&self, x: &Tensor, y: &Tensor) -> Result<Tensor> {
         let k = self.config.frames;
-        let dev = x.device();
-        let mut mask = vec![0f32; FEATURES];
-        mask[0] = 1.0;
-        mask[2] = 1.0;
-        let mask = Tensor::from_vec(mask, (1, 1, FEATURES), dev)?;
-        let keep = (mask.ones_like()? - &mask)?;
-        // Row i sums the steps of frames 0..=i.
-        let tri: Vec<f32> =
-            (0..k * k).map(|n| if n % k <= n / k { ROOT_STEP as f32 } else { 0.0 }).collect();
-        let tri = Tensor::from_vec(tri, (k, k), dev)?;
-        let steps = y.broadcast_mul(&mask)?;
+        let (mask, keep, tri) = self.steps.as_ref().expect("built with root_velocity");
+        let steps = y.broadcast_mul(mask)?;
         let walked = tri.broadcast_left(y.dim(0)?)?.matmul(&steps.contiguous()?)?;
-        let last = x.narrow(1, k - 1, 1)?.broadcast_mul(&mask)?;
-        (y.broadcast_mul(&keep)? + walked)?.broadcast_add(&last)
+        let last = x.narrow(1, k - 1, 1)?.broadcast_mul(mask)?;
+        (y.broadcast_mul(keep)? + walked)?.broadcast_add(&last)
     }
 
     /// `[batch, K, 219]` normalized frames → the next `[batch, K, 219]`.
